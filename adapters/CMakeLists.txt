@@ -1,0 +1,7 @@
+# adapters/ holds what every participant program links to:
+#   common/   the one small shared library (case loading, HDF5/XDMF, summary/history writers, logging)
+#   coupling/ the participant-side coupling client (the plugin an FE or SPH program links to)
+add_subdirectory(common)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/CMakeLists.txt)
+  add_subdirectory(coupling)
+endif()

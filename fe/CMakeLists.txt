@@ -1,0 +1,1 @@
+# fe: see README
