@@ -1,1 +1,20 @@
-# sph: see README
+# The SPH library (wavestrike::sph) and the standalone program wavestrike-sph.
+add_library(wavestrike_sph
+  src/analysis.cpp
+  src/case_config.cpp
+  src/cell_list.cpp
+  src/geometry.cpp
+  src/restart_io.cpp
+  src/run.cpp
+  src/solver.cpp)
+add_library(wavestrike::sph ALIAS wavestrike_sph)
+target_include_directories(wavestrike_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(wavestrike_sph PUBLIC wavestrike::common Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE wavestrike::build_flags)
+
+add_executable(wavestrike-sph main.cpp)
+target_link_libraries(wavestrike-sph PRIVATE wavestrike::sph CLI11::CLI11 wavestrike::build_flags)
+
+if(WAVESTRIKE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

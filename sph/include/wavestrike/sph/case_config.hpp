@@ -1,0 +1,101 @@
+#pragma once
+// The SPH part of a case file, parsed once into typed structs (CONVENTIONS.md, "Cases"). Every key is
+// validated on load; errors are common::CaseError naming the file, line and key. The schema is
+// documented in sph/README.md.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wavestrike/common/case_file.hpp"
+#include "wavestrike/sph/geometry.hpp"
+#include "wavestrike/sph/kernels.hpp"
+
+namespace wavestrike::sph {
+
+/// Prescribed motion of a wall (piston wave maker, moving gate). Displacement from the start position:
+///   linear:     d(t) = velocity * (t - start)                          for t > start
+///   sinusoidal: d(t) = amplitude * [sin(w (t - start) + phase) - sin(phase)],  w = 2 pi / period
+struct WallMotion {
+  enum class Type { fixed, linear, sinusoidal };
+  std::string name;
+  Type type = Type::fixed;
+  std::array<Real, 3> velocity{}, amplitude{};
+  Real period = 1, phase = 0, start = 0;
+
+  std::array<Real, 3> displacement(Real t) const;
+  std::array<Real, 3> velocity_at(Real t) const;
+  std::array<Real, 3> acceleration_at(Real t) const;
+};
+
+struct WallRegion {
+  Shape shape;
+  int motion = 0;  ///< index into SphCase::motions (0 = fixed)
+};
+
+struct RelaxationSettings {
+  bool enabled = false;
+  Real max_time = 1.0;            ///< [s] of damped pseudo-time at most
+  Real damping = 10.0;            ///< velocity damping rate [1/s]
+  Real kinetic_energy_tolerance = 1e-6;  ///< stop when E_k / (M g H) falls below this
+};
+
+struct FailureChecks {
+  Real density_band = 0.15;   ///< |rho/rho0 - 1| above this stops the run
+  Real min_dt_ratio = 1e-3;   ///< dt below this times the initial dt stops the run
+};
+
+struct HydrostaticAnalysis {
+  bool enabled = false;
+  Real l2_tolerance = 0.01, max_tolerance = 0.02, drift_tolerance_dp = 0.5;
+  Real average_from = -1;  ///< [s] average pressures over outputs with t >= this (default: last 20 %)
+};
+
+struct SurgeFrontAnalysis {
+  bool enabled = false;
+  Real column_width = 0;   ///< a [m]
+  Real back_wall = 0;      ///< x of the wall behind the column [m]
+  std::string reference;   ///< CSV with columns T and Z (resolved path)
+  Real t_max = 2.5;        ///< compare for T <= this
+  Real error_low = -0.10, error_high = 0.45, rms_tolerance = 0.30;
+  Real z_at_t2_low = 2.45, z_at_t2_high = 2.70;
+};
+
+struct SphCase {
+  std::string file, name;
+  int dim = 2;
+  // fluid
+  Real rho0 = 1000, c0 = 20, gamma = 7;
+  std::array<Real, 3> gravity{0, -9.81, 0};
+  Real alpha = 0.02;   ///< artificial viscosity coefficient (Monaghan 1992)
+  Real delta = 0.1;    ///< density-diffusion coefficient (Molteni & Colagrossi 2009)
+  // numerics
+  KernelType kernel = KernelType::cubic_spline;
+  Real dp = 0.01, h_over_dp = 1.3, cfl = 0.2;
+  Real wall_viscosity = 1.0;  ///< factor on alpha for fluid-wall pairs (1: as fluid-fluid, DualSPHysics default; 0: free slip)
+  // time
+  Real t_end = 1, output_interval = 0.01, fields_interval = 0.05, restart_interval = 0;
+  // geometry
+  std::array<Real, 3> domain_min{}, domain_max{};
+  bool domain_given = false;
+  std::vector<Shape> fluid;
+  std::vector<WallRegion> walls;
+  std::vector<WallMotion> motions;  ///< motions[0] is "fixed"
+  RelaxationSettings relaxation;
+  FailureChecks checks;
+  HydrostaticAnalysis hydrostatic;
+  SurgeFrontAnalysis surge_front;
+
+  Real h() const { return h_over_dp * dp; }
+  Real gravity_magnitude() const;
+};
+
+/// Parses the SPH sections of a case file. Throws common::CaseError.
+SphCase load_sph_case(const std::string& path);
+SphCase parse_sph_case(const common::CaseNode& root);
+
+/// Top-level keys that belong to other programs of a coupled case (ignored by the SPH program).
+const std::vector<std::string>& foreign_top_level_keys();
+
+}  // namespace wavestrike::sph

@@ -1,0 +1,119 @@
+#pragma once
+// The weakly compressible SPH solver (DESIGN.md, "Numerics"). One code path for 2D and 3D (D is a
+// template parameter, explicitly instantiated for 2 and 3).
+//
+// Time integration: the two-step Verlet scheme of DualSPHysics (Crespo et al. 2015, Comput. Phys.
+// Commun. 187, eqs. 22-24), one evaluation of the rates per step, at the state of step n:
+//   x^{n+1}   = x^n + dt v^n + dt^2/2 a^n
+//   v^{n+1}   = v^{n-1} + (dt^{n-1} + dt) a^n,     rho^{n+1} = rho^{n-1} + (dt^{n-1} + dt) drho^n
+// and every kEulerInterval-th step the Euler form (v^n + dt a^n, rho^n + dt drho^n), which couples the
+// two leapfrog sequences (odd and even steps) again. (A kick-drift-kick scheme that kicks density and
+// velocity together from the same evaluation is unconditionally unstable for the acoustic mode, since
+// density then plays the role of a position updated with the old velocity; two-step Verlet is a true
+// leapfrog in (rho, v) and is stable for dt omega < 1.)
+// Rates:
+//   drho_i/dt = sum_j m_j v_ij . grad W_ij + 2 delta h c0 sum_j (rho_j - rho_i - rho^H_ji) F_ij V_j
+//   dv_i/dt   = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad W_ij + g            (eq. 7)
+// with the Monaghan (1992) artificial viscosity Pi_ij and the Molteni & Colagrossi (2009) density
+// diffusion, whose hydrostatic part rho^H_ji is removed as in Fourtakas et al. (2019).
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "wavestrike/common/sim_clock.hpp"
+#include "wavestrike/sph/case_config.hpp"
+#include "wavestrike/sph/cell_list.hpp"
+#include "wavestrike/sph/equation_of_state.hpp"
+#include "wavestrike/sph/particles.hpp"
+
+namespace wavestrike::sph {
+
+/// A run stopped by a failure check: what failed, for which particle, where and when.
+class SphFailure : public std::runtime_error {
+ public:
+  SphFailure(const std::string& what, std::int64_t particle, std::string where, double t, std::int64_t step)
+      : std::runtime_error(what), particle(particle), where(std::move(where)), t(t), step(step) {}
+  std::int64_t particle;  ///< particle id (creation index), -1 if none
+  std::string where;      ///< position, formatted
+  double t;
+  std::int64_t step;
+};
+
+/// Builds the initial particle set of a case: fluid on the lattice with the hydrostatic density of the
+/// Tait fluid in its column (FORMULAS.md 1) and mass rho dp^D; walls with volume dp^D.
+template <int D>
+ParticleSet<D> build_particles(const SphCase& c);
+
+template <int D>
+class Solver {
+ public:
+  /// Takes the case and its particles. Computes the initial rates unless `restored` (a restart whose
+  /// particles already hold the rates of their step: recomputing them would change the trajectory).
+  Solver(const SphCase& c, ParticleSet<D> particles, bool restored = false);
+
+  /// Stable time step from the CFL and force criteria at the current state (Monaghan 1992):
+  ///   dt = cfl * min( h / (c0 + |v|_max), sqrt(h / |a|_max) ).
+  Real stable_time_step() const { return stable_dt_; }
+
+  /// Advances by dt_ticks (SimClock ticks). Throws SphFailure if a check fails after the step.
+  void step(std::int64_t dt_ticks);
+
+  /// Damping rate [1/s] applied to fluid velocities during dynamic relaxation (0: none).
+  void set_damping(Real rate) { damping_ = rate; }
+  /// Restarts the clock at zero and zeroes velocities and accelerations (end of dynamic relaxation).
+  void reset_after_relaxation();
+
+  const ParticleSet<D>& particles() const { return p_; }
+  ParticleSet<D>& mutable_particles() { return p_; }
+  const common::SimClock& clock() const { return clock_; }
+  common::SimClock& mutable_clock() { return clock_; }
+  const SphCase& config() const { return c_; }
+  const TaitEquationOfState& eos() const { return eos_; }
+  std::size_t fluid_count() const { return n_fluid_; }
+  std::size_t wall_count() const { return p_.size() - n_fluid_; }
+  Real initial_dt() const { return initial_dt_; }
+  void set_initial_dt(Real dt) { initial_dt_ = dt; }
+  Real previous_dt() const { return dt_prev_; }
+  void set_previous_dt(Real dt) { dt_prev_ = dt; }
+
+  /// Kinetic energy of the fluid [J (per metre in 2D)].
+  double kinetic_energy() const;
+  /// Mean number of neighbours (within 2h, self excluded) per fluid particle at the current state.
+  double mean_neighbours() const;
+  /// Bytes held by the solver's arrays (particles, cell list, scratch).
+  std::size_t bytes() const;
+
+  /// Recomputes the cell order, pressures and rates at the current state (after a restart load).
+  void refresh_rates();
+
+ private:
+  void sort_by_cell();
+  void update_walls(Real t);
+  void compute_rates();
+  template <class K>
+  void wall_pressure_pass(const K& kernel);
+  template <class K>
+  void fluid_rate_pass(const K& kernel);
+  void check_state_and_update_dt();
+  static constexpr std::int64_t kEulerInterval = 40;
+  template <class T>
+  void permute(std::vector<T>& a);
+
+  SphCase c_;
+  TaitEquationOfState eos_;
+  ParticleSet<D> p_;
+  CellList<D> cells_;
+  common::SimClock clock_;
+  std::vector<std::uint32_t> order_;
+  std::vector<Real> p_over_rho2_;
+  std::vector<char> scratch_;
+  Vec<D> g_;
+  Real h_, volume_, damping_ = 0, stable_dt_ = 0, initial_dt_ = 0;
+  Real dt_prev_ = 0;  ///< length of the previous step [s]; 0 before the first step (forces an Euler step)
+  std::size_t n_fluid_ = 0;
+};
+
+}  // namespace wavestrike::sph

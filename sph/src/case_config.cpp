@@ -1,0 +1,302 @@
+#include "wavestrike/sph/case_config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+namespace wavestrike::sph {
+
+using common::Bounds;
+using common::CaseNode;
+
+namespace {
+
+std::array<Real, 3> vec3(const CaseNode& n, const std::string& key, int dim, Bounds b = Bounds::any()) {
+  const auto v = n.reals(key, static_cast<std::size_t>(dim), b);
+  std::array<Real, 3> out{0, 0, 0};
+  for (int d = 0; d < dim; ++d) out[d] = v[d];
+  return out;
+}
+
+int parse_axis(const CaseNode& n, const std::string& key) {
+  const std::string a = n.choice_or(key, "z", {"x", "y", "z"});
+  return a == "x" ? 0 : (a == "y" ? 1 : 2);
+}
+
+Shape parse_shape(const CaseNode& item, int dim, std::initializer_list<const char*> extra_keys);
+
+std::vector<Shape> parse_shape_list(const CaseNode& parent, const std::string& key, int dim) {
+  std::vector<Shape> out;
+  for (const CaseNode& it : parent.sequence(key)) out.push_back(parse_shape(it, dim, {}));
+  if (out.empty()) parent.fail(key, "expected at least one shape");
+  return out;
+}
+
+// One list item: a mapping with exactly one shape key (box, circle, sphere, cylinder, tank, union,
+// difference) plus the caller's extra keys (e.g. motion).
+Shape parse_shape(const CaseNode& item, int dim, std::initializer_list<const char*> extra_keys) {
+  if (!item.is_map()) item.fail_here("expected a shape: one of box, circle, sphere, cylinder, tank, union, difference");
+  std::vector<std::string> allowed{"box", "circle", "sphere", "cylinder", "tank", "union", "difference"};
+  for (const char* k : extra_keys) allowed.emplace_back(k);
+  item.allow_keys(allowed);
+  int found = 0;
+  for (const char* k : {"box", "circle", "sphere", "cylinder", "tank", "union", "difference"}) found += item.has(k);
+  if (found != 1)
+    item.fail_here("each shape item needs exactly one of: box, circle, sphere, cylinder, tank, union, difference");
+  Shape s;
+  if (item.has("box") || item.has("tank")) {
+    const bool tank = item.has("tank");
+    const CaseNode b = item.map(tank ? "tank" : "box");
+    if (tank)
+      b.allow_keys({"min", "max", "layers", "open_top"});
+    else
+      b.allow_keys({"min", "max"});
+    s.kind = tank ? Shape::Kind::tank : Shape::Kind::box;
+    s.min = vec3(b, "min", dim);
+    s.max = vec3(b, "max", dim);
+    for (int d = 0; d < dim; ++d)
+      if (!(s.max[d] > s.min[d])) b.fail("max", "every component of max must exceed the one of min");
+    if (tank) {
+      s.layers = static_cast<int>(b.integer_or("layers", 3, Bounds::closed(1, 10)));
+      s.open_top = b.boolean_or("open_top", true);
+    }
+  } else if (item.has("circle") || item.has("sphere")) {
+    const std::string key = item.has("circle") ? "circle" : "sphere";
+    if (key == "circle" && dim != 2) item.fail(key, "'circle' is a 2D shape; use 'sphere' or 'cylinder' in 3D");
+    if (key == "sphere" && dim != 3) item.fail(key, "'sphere' is a 3D shape; use 'circle' in 2D");
+    const CaseNode c = item.map(key);
+    c.allow_keys({"center", "radius"});
+    s.kind = Shape::Kind::sphere;
+    s.center = vec3(c, "center", dim);
+    s.radius = c.real("radius", Bounds::positive());
+  } else if (item.has("cylinder")) {
+    const CaseNode c = item.map("cylinder");
+    s.kind = Shape::Kind::cylinder;
+    if (dim == 2) {
+      c.allow_keys({"center", "radius"});
+    } else {
+      c.allow_keys({"center", "radius", "axis", "length"});
+      s.axis = parse_axis(c, "axis");
+      s.length = c.real("length", Bounds::positive());
+    }
+    s.center = vec3(c, "center", dim);
+    s.radius = c.real("radius", Bounds::positive());
+  } else {
+    const bool uni = item.has("union");
+    s.kind = uni ? Shape::Kind::union_of : Shape::Kind::difference;
+    s.parts = parse_shape_list(item, uni ? "union" : "difference", dim);
+    if (!uni && s.parts.size() < 2) item.fail("difference", "expected at least two shapes (the first minus the rest)");
+  }
+  return s;
+}
+
+WallMotion parse_motion(const CaseNode& m, const std::string& name, int dim) {
+  WallMotion w;
+  w.name = name;
+  const std::string type = m.choice("type", {"fixed", "linear", "sinusoidal"});
+  if (type == "linear") {
+    m.allow_keys({"type", "velocity", "start"});
+    w.type = WallMotion::Type::linear;
+    w.velocity = vec3(m, "velocity", dim);
+  } else if (type == "sinusoidal") {
+    m.allow_keys({"type", "amplitude", "period", "phase", "start"});
+    w.type = WallMotion::Type::sinusoidal;
+    w.amplitude = vec3(m, "amplitude", dim);
+    w.period = m.real("period", Bounds::positive());
+    w.phase = m.real_or("phase", 0.0) * std::numbers::pi / 180.0;  // degrees in the case file
+  } else {
+    m.allow_keys({"type"});
+  }
+  w.start = m.real_or("start", 0.0, Bounds::non_negative());
+  return w;
+}
+
+}  // namespace
+
+std::array<Real, 3> WallMotion::displacement(Real t) const {
+  const Real s = t - start;
+  std::array<Real, 3> d{0, 0, 0};
+  if (s <= 0) return d;
+  if (type == Type::linear)
+    for (int k = 0; k < 3; ++k) d[k] = velocity[k] * s;
+  if (type == Type::sinusoidal) {
+    const Real w = 2 * std::numbers::pi / period;
+    for (int k = 0; k < 3; ++k) d[k] = amplitude[k] * (std::sin(w * s + phase) - std::sin(phase));
+  }
+  return d;
+}
+
+std::array<Real, 3> WallMotion::velocity_at(Real t) const {
+  const Real s = t - start;
+  std::array<Real, 3> v{0, 0, 0};
+  if (s <= 0) return v;
+  if (type == Type::linear) v = velocity;
+  if (type == Type::sinusoidal) {
+    const Real w = 2 * std::numbers::pi / period;
+    for (int k = 0; k < 3; ++k) v[k] = amplitude[k] * w * std::cos(w * s + phase);
+  }
+  return v;
+}
+
+std::array<Real, 3> WallMotion::acceleration_at(Real t) const {
+  const Real s = t - start;
+  std::array<Real, 3> a{0, 0, 0};
+  if (s <= 0 || type != Type::sinusoidal) return a;
+  const Real w = 2 * std::numbers::pi / period;
+  for (int k = 0; k < 3; ++k) a[k] = -amplitude[k] * w * w * std::sin(w * s + phase);
+  return a;
+}
+
+Real SphCase::gravity_magnitude() const {
+  return std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] + gravity[2] * gravity[2]);
+}
+
+const std::vector<std::string>& foreign_top_level_keys() {
+  static const std::vector<std::string> keys{"structure", "coupling", "contact"};
+  return keys;
+}
+
+SphCase load_sph_case(const std::string& path) { return parse_sph_case(CaseNode::load_file(path)); }
+
+SphCase parse_sph_case(const CaseNode& root) {
+  std::vector<std::string> top{"name",  "dimension", "time",   "fluid",  "numerics",
+                               "geometry", "motions", "relaxation", "checks", "analysis"};
+  for (const auto& k : foreign_top_level_keys()) top.push_back(k);
+  root.allow_keys(top);
+
+  SphCase c;
+  c.file = root.file();
+  c.name = root.text("name");
+  c.dim = static_cast<int>(root.integer("dimension", Bounds::closed(2, 3)));
+  const int dim = c.dim;
+
+  const CaseNode time = root.map("time");
+  time.allow_keys({"end", "output_interval", "fields_interval", "restart_interval"});
+  c.t_end = time.real("end", Bounds::positive());
+  c.output_interval = time.real("output_interval", Bounds::positive());
+  c.fields_interval = time.real_or("fields_interval", c.t_end / 10, Bounds::positive());
+  c.restart_interval = time.real_or("restart_interval", c.t_end / 4, Bounds::positive());
+  if (c.output_interval > c.t_end) time.fail("output_interval", "must not exceed time.end");
+
+  const CaseNode fluid = root.map("fluid");
+  fluid.allow_keys({"density", "sound_speed", "gamma", "gravity", "artificial_viscosity", "density_diffusion"});
+  c.rho0 = fluid.real("density", Bounds::positive());
+  c.c0 = fluid.real("sound_speed", Bounds::positive());
+  c.gamma = fluid.real_or("gamma", 7.0, {1.0, 20.0, true, false});
+  c.gravity = vec3(fluid, "gravity", dim);
+  c.alpha = fluid.real_or("artificial_viscosity", 0.02, Bounds::closed(0, 2));
+  c.delta = fluid.real_or("density_diffusion", 0.1, Bounds::closed(0, 1));
+
+  const CaseNode num = root.map("numerics");
+  num.allow_keys({"kernel", "particle_spacing", "h_over_dp", "cfl", "wall_viscosity"});
+  const std::string k = num.choice_or("kernel", "cubic_spline", {"cubic_spline", "wendland_c2"});
+  c.kernel = k == "wendland_c2" ? KernelType::wendland_c2 : KernelType::cubic_spline;
+  c.dp = num.real("particle_spacing", Bounds::positive());
+  c.h_over_dp = num.real_or("h_over_dp", 1.3, Bounds::closed(1.0, 2.5));
+  c.cfl = num.real_or("cfl", 0.2, {0.0, 0.5, true, false});
+  c.wall_viscosity = num.real_or("wall_viscosity", 1.0, Bounds::closed(0, 1));
+
+  // Motions first, so that walls can refer to them by name.
+  c.motions.push_back(WallMotion{});
+  c.motions[0].name = "fixed";
+  if (auto m = root.optional_map("motions")) {
+    for (const auto& kv : m->yaml()) {
+      const std::string name = kv.first.as<std::string>();
+      if (name == "fixed") m->fail(name, "'fixed' is reserved for walls that do not move");
+      c.motions.push_back(parse_motion(m->map(name), name, dim));
+    }
+  }
+
+  const CaseNode geo = root.map("geometry");
+  geo.allow_keys({"domain", "fluid", "walls"});
+  if (auto d = geo.optional_map("domain")) {
+    d->allow_keys({"min", "max"});
+    c.domain_min = vec3(*d, "min", dim);
+    c.domain_max = vec3(*d, "max", dim);
+    for (int q = 0; q < dim; ++q)
+      if (!(c.domain_max[q] > c.domain_min[q])) d->fail("max", "every component of max must exceed the one of min");
+    c.domain_given = true;
+  }
+  c.fluid = parse_shape_list(geo, "fluid", dim);
+  if (geo.has("walls")) {
+    for (const CaseNode& w : geo.sequence("walls")) {
+      WallRegion r;
+      r.shape = parse_shape(w, dim, {"motion"});
+      if (w.has("motion")) {
+        const std::string name = w.text("motion");
+        int idx = -1;
+        for (std::size_t q = 0; q < c.motions.size(); ++q)
+          if (c.motions[q].name == name) idx = static_cast<int>(q);
+        if (idx < 0) {
+          std::string names;
+          for (const auto& mm : c.motions) names += (names.empty() ? "" : ", ") + mm.name;
+          w.fail("motion", "unknown motion '" + name + "' (defined under motions: " + names + ")");
+        }
+        r.motion = idx;
+      }
+      c.walls.push_back(r);
+    }
+  }
+
+  if (auto r = root.optional_map("relaxation")) {
+    r->allow_keys({"max_time", "damping", "kinetic_energy_tolerance"});
+    c.relaxation.enabled = true;
+    c.relaxation.max_time = r->real_or("max_time", 1.0, Bounds::positive());
+    c.relaxation.damping = r->real_or("damping", 10.0, Bounds::positive());
+    c.relaxation.kinetic_energy_tolerance = r->real_or("kinetic_energy_tolerance", 1e-6, Bounds::positive());
+  }
+  if (auto ch = root.optional_map("checks")) {
+    ch->allow_keys({"density_band", "min_dt_ratio"});
+    c.checks.density_band = ch->real_or("density_band", 0.15, {0.0, 1.0, true, true});
+    c.checks.min_dt_ratio = ch->real_or("min_dt_ratio", 1e-3, {0.0, 1.0, true, true});
+  }
+  if (auto an = root.optional_map("analysis")) {
+    an->allow_keys({"hydrostatic", "surge_front"});
+    if (auto h = an->optional_map("hydrostatic")) {
+      h->allow_keys({"l2_tolerance", "max_tolerance", "drift_tolerance_dp", "average_from"});
+      c.hydrostatic.enabled = true;
+      c.hydrostatic.l2_tolerance = h->real_or("l2_tolerance", 0.01, Bounds::positive());
+      c.hydrostatic.max_tolerance = h->real_or("max_tolerance", 0.02, Bounds::positive());
+      c.hydrostatic.drift_tolerance_dp = h->real_or("drift_tolerance_dp", 0.5, Bounds::positive());
+      c.hydrostatic.average_from = h->real_or("average_from", 0.8 * c.t_end, Bounds::non_negative());
+      if (c.hydrostatic.average_from > c.t_end) h->fail("average_from", "must not exceed time.end");
+    }
+    if (auto s = an->optional_map("surge_front")) {
+      s->allow_keys({"column_width", "back_wall", "reference", "t_max", "error_low", "error_high",
+                     "rms_tolerance", "z_at_t2_low", "z_at_t2_high"});
+      auto& f = c.surge_front;
+      f.enabled = true;
+      f.column_width = s->real("column_width", Bounds::positive());
+      f.back_wall = s->real_or("back_wall", 0.0);
+      f.reference = s->resolve_path(s->text("reference"));
+      if (!std::filesystem::exists(f.reference)) s->fail("reference", "file not found: " + f.reference);
+      f.t_max = s->real_or("t_max", 2.5, Bounds::positive());
+      f.error_low = s->real_or("error_low", -0.10);
+      f.error_high = s->real_or("error_high", 0.45);
+      f.rms_tolerance = s->real_or("rms_tolerance", 0.30, Bounds::positive());
+      f.z_at_t2_low = s->real_or("z_at_t2_low", 2.45);
+      f.z_at_t2_high = s->real_or("z_at_t2_high", 2.70);
+    }
+  }
+
+  // Consistency checks that need several keys.
+  const Real g = c.gravity_magnitude();
+  if (c.dp * 4 > c.t_end * c.c0 * 1e6) root.fail("numerics", "particle_spacing is implausibly large");
+  if (g > 0) {
+    // A weakly compressible fluid needs c0 well above the flow speeds; sqrt(2 g H) bounds a free fall.
+    std::array<Real, 3> lo, hi;
+    Real height = 0;
+    for (const Shape& s : c.fluid) {
+      s.bounds(lo, hi, dim, c.dp);
+      height = std::max(height, hi[dim - 1] - lo[dim - 1]);
+    }
+    const Real v_max = std::sqrt(2 * g * height);
+    if (c.c0 < 5 * v_max)
+      fluid.fail("sound_speed", "c0 = " + std::to_string(c.c0) + " m/s is below 5x the free-fall speed sqrt(2 g H) = " +
+                                    std::to_string(v_max) + " m/s of the fluid column; use at least " +
+                                    std::to_string(10 * v_max) + " m/s (10x)");
+  }
+  return c;
+}
+
+}  // namespace wavestrike::sph

@@ -1,0 +1,106 @@
+#include "wavestrike/sph/restart_io.hpp"
+
+#include <stdexcept>
+
+#include "wavestrike/common/restart_file.hpp"
+
+namespace wavestrike::sph {
+
+namespace {
+template <int D>
+std::vector<double> flatten(const std::vector<Vec<D>>& v) {
+  std::vector<double> out(v.size() * D);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int d = 0; d < D; ++d) out[D * i + d] = v[i][d];
+  return out;
+}
+template <int D>
+void unflatten(const std::vector<double>& in, std::vector<Vec<D>>& v, const std::string& name,
+               const std::string& file) {
+  if (in.size() != v.size() * D) throw std::runtime_error(file + ": restart array '" + name + "' has the wrong size");
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int d = 0; d < D; ++d) v[i][d] = in[D * i + d];
+}
+}  // namespace
+
+template <int D>
+void write_restart(const Solver<D>& s, const std::string& path, const std::string& phase) {
+  common::RestartData r;
+  const auto& p = s.particles();
+  r.texts["program"] = "wavestrike-sph";
+  r.texts["case"] = s.config().name;
+  r.texts["phase"] = phase;
+  r.integers["dimension"] = {D};
+  r.integers["ticks"] = {s.clock().ticks()};
+  r.integers["step"] = {s.clock().step()};
+  r.reals["initial_dt"] = {s.initial_dt()};
+  r.reals["x"] = flatten<D>(p.x);
+  r.reals["v"] = flatten<D>(p.v);
+  r.reals["a"] = flatten<D>(p.a);
+  r.reals["x0"] = flatten<D>(p.x0);
+  r.reals["v_prev"] = flatten<D>(p.v_prev);
+  r.reals["rho_prev"] = p.rho_prev;
+  r.reals["dt_prev"] = {s.previous_dt()};
+  r.reals["rho"] = p.rho;
+  r.reals["drho"] = p.drho;
+  r.reals["p"] = p.p;
+  r.reals["mass"] = p.mass;
+  r.integers["kind"] = std::vector<std::int64_t>(p.kind.begin(), p.kind.end());
+  r.integers["motion"] = std::vector<std::int64_t>(p.motion.begin(), p.motion.end());
+  r.integers["id"] = p.id;
+  r.write(path);
+}
+
+int restart_dimension(const std::string& path) {
+  const auto r = common::RestartData::read(path);
+  if (r.texts.count("program") == 0 || r.text("program") != "wavestrike-sph")
+    throw std::runtime_error(path + ": not a wavestrike-sph restart file");
+  return static_cast<int>(r.integer_scalar("dimension"));
+}
+
+template <int D>
+Solver<D> read_restart(const SphCase& c, const std::string& path) {
+  const auto r = common::RestartData::read(path);
+  if (r.texts.count("program") == 0 || r.text("program") != "wavestrike-sph")
+    throw std::runtime_error(path + ": not a wavestrike-sph restart file");
+  if (r.integer_scalar("dimension") != D)
+    throw std::runtime_error(path + ": restart file is " + std::to_string(r.integer_scalar("dimension")) +
+                             "D but the case is " + std::to_string(D) + "D");
+  ParticleSet<D> p;
+  const std::size_t n = r.real_array("rho").size();
+  p.resize(n);
+  unflatten<D>(r.real_array("x"), p.x, "x", path);
+  unflatten<D>(r.real_array("v"), p.v, "v", path);
+  unflatten<D>(r.real_array("a"), p.a, "a", path);
+  unflatten<D>(r.real_array("x0"), p.x0, "x0", path);
+  unflatten<D>(r.real_array("v_prev"), p.v_prev, "v_prev", path);
+  p.rho_prev = r.real_array("rho_prev");
+  p.rho = r.real_array("rho");
+  p.drho = r.real_array("drho");
+  p.p = r.real_array("p");
+  p.mass = r.real_array("mass");
+  const auto& kind = r.integer_array("kind");
+  const auto& motion = r.integer_array("motion");
+  if (kind.size() != n || motion.size() != n || r.integer_array("id").size() != n)
+    throw std::runtime_error(path + ": restart arrays have inconsistent sizes");
+  for (std::size_t i = 0; i < n; ++i) {
+    p.kind[i] = static_cast<std::uint8_t>(kind[i]);
+    if (motion[i] < 0 || motion[i] >= static_cast<std::int64_t>(c.motions.size()))
+      throw std::runtime_error(path + ": restart refers to wall motion " + std::to_string(motion[i]) +
+                               " that the case does not define");
+    p.motion[i] = static_cast<std::uint16_t>(motion[i]);
+  }
+  p.id = r.integer_array("id");
+  Solver<D> s(c, std::move(p), /*restored=*/true);
+  s.mutable_clock().set(r.integer_scalar("ticks"), r.integer_scalar("step"));
+  s.set_initial_dt(r.real_scalar("initial_dt"));
+  s.set_previous_dt(r.real_scalar("dt_prev"));
+  return s;
+}
+
+template void write_restart<2>(const Solver<2>&, const std::string&, const std::string&);
+template void write_restart<3>(const Solver<3>&, const std::string&, const std::string&);
+template Solver<2> read_restart<2>(const SphCase&, const std::string&);
+template Solver<3> read_restart<3>(const SphCase&, const std::string&);
+
+}  // namespace wavestrike::sph

@@ -1,0 +1,448 @@
+#include "wavestrike/sph/solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace wavestrike::sph {
+
+namespace {
+template <int D>
+std::string format_position(const Vec<D>& x) {
+  std::ostringstream s;
+  s << "(";
+  for (int d = 0; d < D; ++d) s << (d ? ", " : "") << x[d];
+  s << ") m";
+  return s.str();
+}
+template <int D>
+Vec<D> to_vec(const std::array<Real, 3>& a) {
+  Vec<D> v;
+  for (int d = 0; d < D; ++d) v[d] = a[d];
+  return v;
+}
+}  // namespace
+
+template <int D>
+ParticleSet<D> build_particles(const SphCase& c) {
+  const TaitEquationOfState eos(c.rho0, c.c0, c.gamma);
+  const Real g = c.gravity_magnitude();
+  const Real volume = std::pow(c.dp, D);
+
+  // Walls first: a lattice point that is both wall and fluid is a wall.
+  std::vector<std::array<Real, 3>> wall_points;
+  std::vector<int> wall_motion;
+  for (const WallRegion& w : c.walls) {
+    auto pts = fill_lattice(w.shape, D, c.dp);
+    wall_points.insert(wall_points.end(), pts.begin(), pts.end());
+    wall_motion.insert(wall_motion.end(), pts.size(), w.motion);
+  }
+  auto key = [&](const std::array<Real, 3>& q) {
+    std::array<long, 3> k{0, 0, 0};
+    for (int d = 0; d < D; ++d) k[d] = std::lround(q[d] / c.dp - 0.5);
+    return k;
+  };
+  std::map<std::array<long, 3>, int> occupied;
+  {
+    // Two wall regions covering one lattice point keep one particle (the first region's).
+    std::vector<std::array<Real, 3>> unique_points;
+    std::vector<int> unique_motion;
+    for (std::size_t i = 0; i < wall_points.size(); ++i)
+      if (occupied.emplace(key(wall_points[i]), 1).second) {
+        unique_points.push_back(wall_points[i]);
+        unique_motion.push_back(wall_motion[i]);
+      }
+    wall_points.swap(unique_points);
+    wall_motion.swap(unique_motion);
+  }
+  std::vector<std::array<Real, 3>> fluid_points;
+  for (const Shape& s : c.fluid)
+    for (const auto& q : fill_lattice(s, D, c.dp))
+      if (occupied.emplace(key(q), 0).second) fluid_points.push_back(q);
+
+  // Hydrostatic depth: the free surface of a particle's lattice column is the top of the highest fluid
+  // particle in that column (dp/2 above its centre). The gravity direction is the last axis.
+  std::map<std::array<long, 3>, Real> column_top;
+  for (const auto& q : fluid_points) {
+    auto k = key(q);
+    k[D - 1] = 0;
+    auto it = column_top.find(k);
+    const Real top = q[D - 1] + 0.5 * c.dp;
+    if (it == column_top.end())
+      column_top.emplace(k, top);
+    else
+      it->second = std::max(it->second, top);
+  }
+
+  ParticleSet<D> p;
+  p.resize(fluid_points.size() + wall_points.size());
+  std::size_t n = 0;
+  for (const auto& q : fluid_points) {
+    auto k = key(q);
+    k[D - 1] = 0;
+    const Real depth = column_top[k] - q[D - 1];
+    p.x[n] = to_vec<D>(q);
+    p.x0[n] = p.x[n];
+    p.rho[n] = g > 0 ? eos.hydrostatic_density(depth, g) : c.rho0;
+    p.mass[n] = p.rho[n] * volume;
+    p.kind[n] = static_cast<std::uint8_t>(ParticleKind::fluid);
+    p.id[n] = static_cast<std::int64_t>(n);
+    ++n;
+  }
+  for (std::size_t i = 0; i < wall_points.size(); ++i) {
+    p.x[n] = to_vec<D>(wall_points[i]);
+    p.x0[n] = p.x[n];
+    p.rho[n] = c.rho0;
+    p.mass[n] = c.rho0 * volume;
+    p.kind[n] = static_cast<std::uint8_t>(ParticleKind::wall);
+    p.motion[n] = static_cast<std::uint16_t>(wall_motion[i]);
+    p.id[n] = static_cast<std::int64_t>(n);
+    ++n;
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) p.p[i] = eos.pressure(p.rho[i]);
+  return p;
+}
+
+template <int D>
+Solver<D>::Solver(const SphCase& c, ParticleSet<D> particles, bool restored)
+    : c_(c), eos_(c.rho0, c.c0, c.gamma), p_(std::move(particles)) {
+  h_ = c_.h();
+  volume_ = std::pow(c_.dp, D);
+  g_ = to_vec<D>(c_.gravity);
+  for (std::size_t i = 0; i < p_.size(); ++i) n_fluid_ += p_.is_fluid(i);
+  if (n_fluid_ == 0) throw std::invalid_argument(c_.file + ": the case has no fluid particles");
+
+  // Domain: given, or the particles' bounding box with room for the fluid to move (the fluid may not
+  // leave it: a particle outside stops the run).
+  Vec<D> lo, hi;
+  if (c_.domain_given) {
+    lo = to_vec<D>(c_.domain_min);
+    hi = to_vec<D>(c_.domain_max);
+  } else {
+    lo = p_.x[0];
+    hi = p_.x[0];
+    for (const auto& x : p_.x) {
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+    const Vec<D> span = hi - lo;
+    lo -= 0.1 * span + Vec<D>::Constant(4 * h_);
+    hi += 0.1 * span + Vec<D>::Constant(4 * h_);
+    hi[D - 1] += span[D - 1];  // splashes go up
+  }
+  cells_.setup(lo, hi, 2.0 * h_);
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (!cells_.inside(p_.x[i]))
+      throw SphFailure("particle starts outside the domain (geometry.domain)", p_.id[i], format_position<D>(p_.x[i]),
+                       0.0, 0);
+  if (!restored) compute_rates();
+  check_state_and_update_dt();
+  initial_dt_ = stable_dt_;
+}
+
+template <int D>
+template <class T>
+void Solver<D>::permute(std::vector<T>& a) {
+  const std::size_t n = a.size();
+  if (scratch_.size() < n * sizeof(T)) scratch_.resize(n * sizeof(T));
+  T* tmp = reinterpret_cast<T*>(scratch_.data());
+  const std::uint32_t* order = order_.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
+  std::memcpy(static_cast<void*>(a.data()), tmp, n * sizeof(T));
+}
+
+template <int D>
+void Solver<D>::sort_by_cell() {
+  cells_.build(p_.x, order_);
+  permute(p_.x);
+  permute(p_.v);
+  permute(p_.a);
+  permute(p_.x0);
+  permute(p_.v_prev);
+  permute(p_.rho_prev);
+  permute(p_.rho);
+  permute(p_.drho);
+  permute(p_.mass);
+  permute(p_.kind);
+  permute(p_.motion);
+  permute(p_.id);
+  // p is recomputed from rho after every sort, so it needs no permutation.
+}
+
+template <int D>
+void Solver<D>::update_walls(Real t) {
+  if (c_.motions.size() <= 1) return;
+  std::vector<Vec<D>> disp(c_.motions.size()), vel(c_.motions.size()), acc(c_.motions.size());
+  for (std::size_t m = 0; m < c_.motions.size(); ++m) {
+    disp[m] = to_vec<D>(c_.motions[m].displacement(t));
+    vel[m] = to_vec<D>(c_.motions[m].velocity_at(t));
+    acc[m] = to_vec<D>(c_.motions[m].acceleration_at(t));
+  }
+  const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.is_fluid(i) || p_.motion[i] == 0) continue;
+    const int m = p_.motion[i];
+    p_.x[i] = p_.x0[i] + disp[m];
+    p_.v[i] = vel[m];
+    p_.a[i] = acc[m];
+  }
+}
+
+template <int D>
+void Solver<D>::compute_rates() {
+  sort_by_cell();
+  const std::size_t n = p_.size();
+  p_over_rho2_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p_.is_fluid(i)) continue;
+    p_.p[i] = eos_.pressure(p_.rho[i]);
+    p_over_rho2_[i] = p_.p[i] / (p_.rho[i] * p_.rho[i]);
+  }
+  with_kernel<D>(c_.kernel, h_, [&](const auto& k) {
+    wall_pressure_pass(k);
+    fluid_rate_pass(k);
+  });
+}
+
+// Wall (dummy) particles take the pressure extrapolated from the fluid (Adami, Hu & Adams 2012, eq. 27):
+//   p_w = [ sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf ] / sum_f W_wf,   r_wf = x_w - x_f,
+// and the density of that pressure from the EOS; their mass is rho_w dp^D (a fixed volume).
+template <int D>
+template <class K>
+void Solver<D>::wall_pressure_pass(const K& kernel) {
+  const auto& occupied = cells_.occupied_cells();
+  const auto& start = cells_.cell_start();
+  const Real support2 = kernel.support() * kernel.support();
+  const Vec<D>* x = p_.x.data();
+  const Real* rho = p_.rho.data();
+  const Real* pr = p_.p.data();
+  const std::uint8_t* kind = p_.kind.data();
+  const std::size_t nc = occupied.size();
+#pragma omp parallel for schedule(dynamic, 32)
+  for (std::size_t ci = 0; ci < nc; ++ci) {
+    const std::uint32_t c = occupied[ci];
+    const auto ranges = cells_.neighbour_ranges(c);
+    for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+      if (kind[i] == 0) continue;
+      const Vec<D> xi = x[i];
+      Real sum_w = 0, sum_pw = 0;
+      Vec<D> sum_rrw = Vec<D>::Zero();
+      for (const auto& [b, e] : ranges)
+        for (std::uint32_t j = b; j < e; ++j) {
+          if (kind[j] != 0) continue;
+          const Vec<D> dx = xi - x[j];
+          const Real r2 = dx.squaredNorm();
+          if (r2 >= support2) continue;
+          const Real w = kernel.value(std::sqrt(r2));
+          sum_w += w;
+          sum_pw += pr[j] * w;
+          sum_rrw += (rho[j] * w) * dx;
+        }
+      Real pw = 0;
+      if (sum_w > 0) pw = (sum_pw + (g_ - p_.a[i]).dot(sum_rrw)) / sum_w;
+      // No suction from walls: a negative extrapolated pressure would glue particles to the wall.
+      pw = std::max<Real>(pw, 0.0);
+      p_.p[i] = pw;
+      p_.rho[i] = pw > 0 ? eos_.density(pw) : c_.rho0;
+      p_.mass[i] = p_.rho[i] * volume_;
+      p_over_rho2_[i] = pw / (p_.rho[i] * p_.rho[i]);
+    }
+  }
+}
+
+template <int D>
+template <class K>
+void Solver<D>::fluid_rate_pass(const K& kernel) {
+  const auto& occupied = cells_.occupied_cells();
+  const auto& start = cells_.cell_start();
+  const Real support2 = kernel.support() * kernel.support();
+  const Vec<D>* x = p_.x.data();
+  const Vec<D>* v = p_.v.data();
+  const Real* rho = p_.rho.data();
+  const Real* mass = p_.mass.data();
+  const Real* pr2 = p_over_rho2_.data();
+  const std::uint8_t* kind = p_.kind.data();
+  const Real eta2 = 0.01 * h_ * h_;
+  const Real visc = c_.alpha * h_ * c_.c0;          // Monaghan (1992): Pi = -alpha c h (v.r)/(rho (r^2+eta^2))
+  const Real visc_wall = visc * c_.wall_viscosity;  // fluid-wall pairs (0: free slip)
+  const Real diffusion = 2.0 * c_.delta * h_ * c_.c0;
+  // Hydrostatic density difference for the diffusion term, linearised: rho^H_ji = rho0 g.(x_j - x_i)/c0^2
+  // (Fourtakas et al. 2019), so that a fluid at rest in hydrostatic balance feels no diffusion.
+  const Vec<D> g_h = g_ * (c_.rho0 / (c_.c0 * c_.c0));
+  const std::size_t nc = occupied.size();
+#pragma omp parallel for schedule(dynamic, 32)
+  for (std::size_t ci = 0; ci < nc; ++ci) {
+    const std::uint32_t c = occupied[ci];
+    const auto ranges = cells_.neighbour_ranges(c);
+    for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+      if (kind[i] != 0) continue;
+      const Vec<D> xi = x[i];
+      const Vec<D> vi = v[i];
+      const Real rhoi = rho[i];
+      const Real pri = pr2[i];
+      Vec<D> acc = Vec<D>::Zero();
+      Real drho = 0, diff = 0;
+      for (const auto& [b, e] : ranges)
+        for (std::uint32_t j = b; j < e; ++j) {
+          const Vec<D> dx = xi - x[j];
+          const Real r2 = dx.squaredNorm();
+          if (r2 >= support2 || j == i) continue;
+          const Real f = kernel.grad_factor(std::sqrt(r2));  // grad_i W_ij = f * dx
+          const Vec<D> dv = vi - v[j];
+          const Real vr = dv.dot(dx);
+          const bool fluid_j = kind[j] == 0;
+          Real pi_ij = 0;
+          if (vr < 0) pi_ij = -(fluid_j ? visc : visc_wall) * vr / (0.5 * (rhoi + rho[j]) * (r2 + eta2));
+          const Real mj = mass[j];
+          acc -= (mj * (pri + pr2[j] + pi_ij) * f) * dx;
+          drho += mj * f * vr;
+          if (fluid_j) diff += (rho[j] - rhoi - g_h.dot(x[j] - xi)) * (-f) * (mj / rho[j]);
+        }
+      p_.a[i] = acc + g_;
+      p_.drho[i] = drho + diffusion * diff;
+    }
+  }
+}
+
+template <int D>
+void Solver<D>::check_state_and_update_dt() {
+  const std::size_t n = p_.size();
+  const Real band = c_.checks.density_band;
+  Real vmax2 = 0, amax2 = 0;
+  std::size_t bad = std::numeric_limits<std::size_t>::max();
+#pragma omp parallel for schedule(static) reduction(max : vmax2, amax2) reduction(min : bad)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p_.is_fluid(i)) continue;
+    const Real v2 = p_.v[i].squaredNorm(), a2 = p_.a[i].squaredNorm();
+    const bool finite = std::isfinite(v2) && std::isfinite(a2) && std::isfinite(p_.rho[i]) &&
+                        std::isfinite(p_.x[i].squaredNorm());
+    const bool ok = finite && std::abs(p_.rho[i] / c_.rho0 - 1.0) <= band && cells_.inside(p_.x[i]);
+    if (!ok) bad = std::min(bad, i);
+    vmax2 = std::max(vmax2, v2);
+    amax2 = std::max(amax2, a2);
+  }
+  const double t = clock_.time();
+  if (bad != std::numeric_limits<std::size_t>::max()) {
+    const std::size_t i = bad;
+    const Real v2 = p_.v[i].squaredNorm(), a2 = p_.a[i].squaredNorm();
+    std::ostringstream what;
+    if (!(std::isfinite(v2) && std::isfinite(a2) && std::isfinite(p_.rho[i]) && std::isfinite(p_.x[i].squaredNorm())))
+      what << "NaN or infinite value (velocity, acceleration or density)";
+    else if (!cells_.inside(p_.x[i]))
+      what << "particle left the domain (geometry.domain)";
+    else
+      what << "density " << p_.rho[i] << " kg/m^3 outside rho0 x (1 +- " << band
+           << ") (checks.density_band): the flow is too fast for c0 or unstable";
+    throw SphFailure(what.str(), p_.id[i], format_position<D>(p_.x[i]), t, clock_.step());
+  }
+  const Real dt_cfl = h_ / (c_.c0 + std::sqrt(vmax2));
+  const Real dt_force = amax2 > 0 ? std::sqrt(h_ / std::sqrt(amax2)) : std::numeric_limits<Real>::max();
+  stable_dt_ = c_.cfl * std::min(dt_cfl, dt_force);
+  if (initial_dt_ > 0 && stable_dt_ < c_.checks.min_dt_ratio * initial_dt_) {
+    std::ostringstream what;
+    what << "time step collapsed to " << stable_dt_ << " s (below " << c_.checks.min_dt_ratio
+         << " x the initial " << initial_dt_ << " s; checks.min_dt_ratio): max |a| = " << std::sqrt(amax2)
+         << " m/s^2";
+    throw SphFailure(what.str(), -1, "", t, clock_.step());
+  }
+}
+
+template <int D>
+void Solver<D>::step(std::int64_t dt_ticks) {
+  const Real dt = common::SimClock::seconds(dt_ticks);
+  const std::size_t n = p_.size();
+  const bool euler = dt_prev_ <= 0 || (clock_.step() + 1) % kEulerInterval == 0;
+  const Real span = euler ? dt : dt_prev_ + dt;
+  const Real half_dt2 = 0.5 * dt * dt;
+  const Real damp = damping_ > 0 ? std::exp(-damping_ * dt) : 1.0;  // relaxation: unconditionally stable
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p_.is_fluid(i)) continue;
+    const Vec<D> v_n = p_.v[i];
+    const Real rho_n = p_.rho[i];
+    p_.x[i] += dt * v_n + half_dt2 * p_.a[i];
+    p_.v[i] = ((euler ? v_n : p_.v_prev[i]) + span * p_.a[i]) * damp;
+    p_.rho[i] = (euler ? rho_n : p_.rho_prev[i]) + span * p_.drho[i];
+    p_.v_prev[i] = v_n;
+    p_.rho_prev[i] = rho_n;
+  }
+  dt_prev_ = dt;
+  const double t_new = common::SimClock::seconds(clock_.ticks() + dt_ticks);
+  update_walls(t_new);
+  // Particles outside the grid cannot be sorted: check before the cell list is rebuilt.
+  for (std::size_t i = 0; i < n; ++i)
+    if (!cells_.inside(p_.x[i]))
+      throw SphFailure(std::isfinite(p_.x[i].squaredNorm()) ? "particle left the domain (geometry.domain)"
+                                                             : "NaN or infinite position",
+                       p_.id[i], format_position<D>(p_.x[i]), t_new, clock_.step() + 1);
+  compute_rates();
+  clock_.advance(dt_ticks);
+  check_state_and_update_dt();
+}
+
+template <int D>
+void Solver<D>::reset_after_relaxation() {
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.is_fluid(i)) {
+      p_.v[i].setZero();
+      p_.v_prev[i].setZero();
+    }
+  clock_.set(0, 0);
+  damping_ = 0;
+  dt_prev_ = 0;
+  compute_rates();
+  check_state_and_update_dt();
+}
+
+template <int D>
+void Solver<D>::refresh_rates() {
+  compute_rates();
+  check_state_and_update_dt();
+}
+
+template <int D>
+double Solver<D>::kinetic_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.is_fluid(i)) e += 0.5 * p_.mass[i] * p_.v[i].squaredNorm();
+  return e;
+}
+
+template <int D>
+double Solver<D>::mean_neighbours() const {
+  const auto& occupied = cells_.occupied_cells();
+  const auto& start = cells_.cell_start();
+  const Real support2 = 4 * h_ * h_;
+  long long total = 0;
+  for (const std::uint32_t c : occupied) {
+    const auto ranges = cells_.neighbour_ranges(c);
+    for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+      if (!p_.is_fluid(i)) continue;
+      for (const auto& [b, e] : ranges)
+        for (std::uint32_t j = b; j < e; ++j)
+          if (j != i && (p_.x[i] - p_.x[j]).squaredNorm() < support2) ++total;
+    }
+  }
+  return static_cast<double>(total) / static_cast<double>(n_fluid_);
+}
+
+template <int D>
+std::size_t Solver<D>::bytes() const {
+  return p_.bytes() + cells_.bytes() + order_.capacity() * 4 + p_over_rho2_.capacity() * sizeof(Real) +
+         scratch_.capacity();
+}
+
+template ParticleSet<2> build_particles<2>(const SphCase&);
+template ParticleSet<3> build_particles<3>(const SphCase&);
+template class Solver<2>;
+template class Solver<3>;
+
+}  // namespace wavestrike::sph
