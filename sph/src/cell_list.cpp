@@ -1,7 +1,9 @@
 #include "wavestrike/sph/cell_list.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace wavestrike::sph {
 
@@ -17,32 +19,35 @@ void CellList<D>::setup(const Vec<D>& lo, const Vec<D>& hi, Real cell_size) {
     hi_[d] = lo_[d] + inner * size_;
     total *= n_[d];
   }
-  if (total > 2.0e9) throw std::runtime_error("cell list: domain too large for the smoothing length (" +
-                                              std::to_string(total) + " cells)");
-  start_.assign(static_cast<std::size_t>(total) + 1, 0);
+  if (total * kBlocks > 4.0e9)
+    throw std::runtime_error("cell list: the domain holds too many cells of size 2h (" + std::to_string(total) +
+                             "); shrink geometry.domain or enlarge the particle spacing");
+  cells_ = static_cast<std::size_t>(total);
+  start_.assign(cells_ * kBlocks + 1, 0);
 }
 
 template <int D>
-void CellList<D>::build(const std::vector<Vec<D>>& x, std::vector<std::uint32_t>& order) {
+void CellList<D>::build(const std::vector<Vec<D>>& x, const std::vector<std::uint8_t>& block,
+                        std::vector<std::uint32_t>& order) {
   const std::size_t n = x.size();
-  cell_.resize(n);
-  const std::size_t nc = start_.size() - 1;
+  key_.resize(n);
   std::fill(start_.begin(), start_.end(), 0u);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t c = cell_of(x[i]);
-    cell_[i] = c;
-    ++start_[c + 1];
+    const std::uint32_t k = static_cast<std::uint32_t>(block[i] * cells_) + cell_of(x[i]);
+    key_[i] = k;
+    ++start_[k + 1];
   }
-  occupied_.clear();
-  for (std::size_t c = 0; c < nc; ++c) {
-    if (start_[c + 1] > 0) occupied_.push_back(static_cast<std::uint32_t>(c));
-    start_[c + 1] += start_[c];
+  const std::size_t nk = cells_ * kBlocks;
+  for (int b = 0; b < kBlocks; ++b) occupied_[b].clear();
+  for (std::size_t k = 0; k < nk; ++k) {
+    if (start_[k + 1] > 0) occupied_[k / cells_].push_back(static_cast<std::uint32_t>(k % cells_));
+    start_[k + 1] += start_[k];
   }
   // Stable scatter: particles of one cell keep their previous relative order.
   order.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order[start_[cell_[i]]++] = static_cast<std::uint32_t>(i);
-  // start_[c] now holds the end of cell c; shift back to starts.
-  for (std::size_t c = nc; c > 0; --c) start_[c] = start_[c - 1];
+  for (std::size_t i = 0; i < n; ++i) order[start_[key_[i]]++] = static_cast<std::uint32_t>(i);
+  // start_[k] now holds the end of key k; shift back to starts.
+  for (std::size_t k = nk; k > 0; --k) start_[k] = start_[k - 1];
   start_[0] = 0;
 }
 

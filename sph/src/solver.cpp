@@ -159,7 +159,7 @@ void Solver<D>::permute(std::vector<T>& a) {
 
 template <int D>
 void Solver<D>::sort_by_cell() {
-  cells_.build(p_.x, order_);
+  cells_.build(p_.x, p_.kind, order_);
   permute(p_.x);
   permute(p_.v);
   permute(p_.a);
@@ -199,18 +199,56 @@ template <int D>
 void Solver<D>::compute_rates() {
   sort_by_cell();
   const std::size_t n = p_.size();
+  for (int d = 0; d < D; ++d) {
+    pos_[d].resize(n);
+    vel_[d].resize(n);
+  }
   p_over_rho2_.resize(n);
+  volume_of_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < D; ++d) {
+      pos_[d][i] = p_.x[i][d];
+      vel_[d][i] = p_.v[i][d];
+    }
     if (!p_.is_fluid(i)) continue;
     p_.p[i] = eos_.pressure(p_.rho[i]);
     p_over_rho2_[i] = p_.p[i] / (p_.rho[i] * p_.rho[i]);
+    volume_of_[i] = p_.mass[i] / p_.rho[i];
   }
+  const int threads = omp_get_max_threads();
+  if (static_cast<int>(neighbour_buffer_.size()) < threads) neighbour_buffer_.resize(threads);
   with_kernel<D>(c_.kernel, h_, [&](const auto& k) {
     wall_pressure_pass(k);
     fluid_rate_pass(k);
   });
 }
+
+namespace {
+/// Candidates of `ranges` within the support of particle i (given as xi), excluding i itself, appended
+/// branch-free to buf (the 2h test mispredicts too often to be a branch). Returns the count.
+template <int D, std::size_t R>
+std::size_t gather_neighbours(const std::array<std::pair<std::uint32_t, std::uint32_t>, R>& ranges,
+                              const std::array<const Real*, D>& X, const Real* xi, std::uint32_t self,
+                              Real support2, std::vector<std::uint32_t>& buf) {
+  std::size_t total = 0;
+  for (const auto& [b, e] : ranges) total += e - b;
+  if (buf.size() < total) buf.resize(total + 64);
+  std::uint32_t* out = buf.data();
+  std::size_t cnt = 0;
+  for (const auto& [b, e] : ranges)
+    for (std::uint32_t j = b; j < e; ++j) {
+      Real r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const Real dx = xi[d] - X[d][j];
+        r2 += dx * dx;
+      }
+      out[cnt] = j;
+      cnt += static_cast<std::size_t>((r2 < support2) & (j != self));
+    }
+  return cnt;
+}
+}  // namespace
 
 // Wall (dummy) particles take the pressure extrapolated from the fluid (Adami, Hu & Adams 2012, eq. 27):
 //   p_w = [ sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf ] / sum_f W_wf,   r_wf = x_w - x_f,
@@ -218,42 +256,54 @@ void Solver<D>::compute_rates() {
 template <int D>
 template <class K>
 void Solver<D>::wall_pressure_pass(const K& kernel) {
-  const auto& occupied = cells_.occupied_cells();
-  const auto& start = cells_.cell_start();
+  const auto& occupied = cells_.occupied_cells(1);
   const Real support2 = kernel.support() * kernel.support();
-  const Vec<D>* x = p_.x.data();
+  std::array<const Real*, D> X;
+  for (int d = 0; d < D; ++d) X[d] = pos_[d].data();
   const Real* rho = p_.rho.data();
   const Real* pr = p_.p.data();
-  const std::uint8_t* kind = p_.kind.data();
   const std::size_t nc = occupied.size();
-#pragma omp parallel for schedule(dynamic, 32)
+#pragma omp parallel for schedule(dynamic, 16)
   for (std::size_t ci = 0; ci < nc; ++ci) {
+    std::vector<std::uint32_t>& buf = neighbour_buffer_[omp_get_thread_num()];
     const std::uint32_t c = occupied[ci];
-    const auto ranges = cells_.neighbour_ranges(c);
-    for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
-      if (kind[i] == 0) continue;
-      const Vec<D> xi = x[i];
-      Real sum_w = 0, sum_pw = 0;
-      Vec<D> sum_rrw = Vec<D>::Zero();
-      for (const auto& [b, e] : ranges)
-        for (std::uint32_t j = b; j < e; ++j) {
-          if (kind[j] != 0) continue;
-          const Vec<D> dx = xi - x[j];
-          const Real r2 = dx.squaredNorm();
-          if (r2 >= support2) continue;
-          const Real w = kernel.value(std::sqrt(r2));
+    const auto ranges = cells_.neighbour_ranges(0, c);
+    for (std::uint32_t i = cells_.begin(1, c); i < cells_.end(1, c); ++i) {
+      Real xi[D];
+      for (int d = 0; d < D; ++d) xi[d] = X[d][i];
+      const std::size_t cnt = gather_neighbours<D>(ranges, X, xi, i, support2, buf);
+      Real pw = 0;
+      if (cnt > 0) {
+        const std::uint32_t* nb = buf.data();
+        Real sum_w = 0, sum_pw = 0, srx = 0, sry = 0, srz = 0;
+#pragma omp simd reduction(+ : sum_w, sum_pw, srx, sry, srz)
+        for (std::size_t k = 0; k < cnt; ++k) {
+          const std::uint32_t j = nb[k];
+          Real dx[D], r2 = 0;
+          for (int d = 0; d < D; ++d) {
+            dx[d] = xi[d] - X[d][j];
+            r2 += dx[d] * dx[d];
+          }
+          const Real w = kernel.value_in_support(std::sqrt(r2));
+          const Real rw = rho[j] * w;
           sum_w += w;
           sum_pw += pr[j] * w;
-          sum_rrw += (rho[j] * w) * dx;
+          srx += rw * dx[0];
+          sry += rw * dx[1];
+          if constexpr (D == 3) srz += rw * dx[D - 1];
         }
-      Real pw = 0;
-      if (sum_w > 0) pw = (sum_pw + (g_ - p_.a[i]).dot(sum_rrw)) / sum_w;
+        const Vec<D> ga = g_ - p_.a[i];
+        Real hydro = ga[0] * srx + ga[1] * sry;
+        if constexpr (D == 3) hydro += ga[D - 1] * srz;
+        if (sum_w > 0) pw = (sum_pw + hydro) / sum_w;
+      }
       // No suction from walls: a negative extrapolated pressure would glue particles to the wall.
       pw = std::max<Real>(pw, 0.0);
       p_.p[i] = pw;
       p_.rho[i] = pw > 0 ? eos_.density(pw) : c_.rho0;
       p_.mass[i] = p_.rho[i] * volume_;
       p_over_rho2_[i] = pw / (p_.rho[i] * p_.rho[i]);
+      volume_of_[i] = volume_;
     }
   }
 }
@@ -261,52 +311,72 @@ void Solver<D>::wall_pressure_pass(const K& kernel) {
 template <int D>
 template <class K>
 void Solver<D>::fluid_rate_pass(const K& kernel) {
-  const auto& occupied = cells_.occupied_cells();
-  const auto& start = cells_.cell_start();
+  const auto& occupied = cells_.occupied_cells(0);
   const Real support2 = kernel.support() * kernel.support();
-  const Vec<D>* x = p_.x.data();
-  const Vec<D>* v = p_.v.data();
+  std::array<const Real*, D> X, V;
+  for (int d = 0; d < D; ++d) {
+    X[d] = pos_[d].data();
+    V[d] = vel_[d].data();
+  }
   const Real* rho = p_.rho.data();
   const Real* mass = p_.mass.data();
   const Real* pr2 = p_over_rho2_.data();
-  const std::uint8_t* kind = p_.kind.data();
+  const Real* vol = volume_of_.data();
   const Real eta2 = 0.01 * h_ * h_;
-  const Real visc = c_.alpha * h_ * c_.c0;          // Monaghan (1992): Pi = -alpha c h (v.r)/(rho (r^2+eta^2))
-  const Real visc_wall = visc * c_.wall_viscosity;  // fluid-wall pairs (0: free slip)
+  const Real visc_fluid = c_.alpha * h_ * c_.c0;            // Monaghan (1992): Pi = -alpha c h (v.r)/(rho (r^2+eta^2))
+  const Real visc_wall = visc_fluid * c_.wall_viscosity;   // fluid-wall pairs (0: free slip)
   const Real diffusion = 2.0 * c_.delta * h_ * c_.c0;
   // Hydrostatic density difference for the diffusion term, linearised: rho^H_ji = rho0 g.(x_j - x_i)/c0^2
   // (Fourtakas et al. 2019), so that a fluid at rest in hydrostatic balance feels no diffusion.
-  const Vec<D> g_h = g_ * (c_.rho0 / (c_.c0 * c_.c0));
+  Real gh[D];
+  for (int d = 0; d < D; ++d) gh[d] = g_[d] * (c_.rho0 / (c_.c0 * c_.c0));
   const std::size_t nc = occupied.size();
-#pragma omp parallel for schedule(dynamic, 32)
+#pragma omp parallel for schedule(dynamic, 16)
   for (std::size_t ci = 0; ci < nc; ++ci) {
+    std::vector<std::uint32_t>& buf = neighbour_buffer_[omp_get_thread_num()];
     const std::uint32_t c = occupied[ci];
-    const auto ranges = cells_.neighbour_ranges(c);
-    for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
-      if (kind[i] != 0) continue;
-      const Vec<D> xi = x[i];
-      const Vec<D> vi = v[i];
+    const auto fluid_ranges = cells_.neighbour_ranges(0, c);
+    const auto wall_ranges = cells_.neighbour_ranges(1, c);
+    for (std::uint32_t i = cells_.begin(0, c); i < cells_.end(0, c); ++i) {
+      Real xi[D], vi[D];
+      for (int d = 0; d < D; ++d) {
+        xi[d] = X[d][i];
+        vi[d] = V[d][i];
+      }
       const Real rhoi = rho[i];
       const Real pri = pr2[i];
-      Vec<D> acc = Vec<D>::Zero();
-      Real drho = 0, diff = 0;
-      for (const auto& [b, e] : ranges)
-        for (std::uint32_t j = b; j < e; ++j) {
-          const Vec<D> dx = xi - x[j];
-          const Real r2 = dx.squaredNorm();
-          if (r2 >= support2 || j == i) continue;
-          const Real f = kernel.grad_factor(std::sqrt(r2));  // grad_i W_ij = f * dx
-          const Vec<D> dv = vi - v[j];
-          const Real vr = dv.dot(dx);
-          const bool fluid_j = kind[j] == 0;
-          Real pi_ij = 0;
-          if (vr < 0) pi_ij = -(fluid_j ? visc : visc_wall) * vr / (0.5 * (rhoi + rho[j]) * (r2 + eta2));
-          const Real mj = mass[j];
-          acc -= (mj * (pri + pr2[j] + pi_ij) * f) * dx;
-          drho += mj * f * vr;
-          if (fluid_j) diff += (rho[j] - rhoi - g_h.dot(x[j] - xi)) * (-f) * (mj / rho[j]);
+      Real ax = 0, ay = 0, az = 0, drho = 0, diff = 0;
+      for (int block = 0; block < 2; ++block) {
+        const bool fluid = block == 0;
+        const std::size_t cnt =
+            gather_neighbours<D>(fluid ? fluid_ranges : wall_ranges, X, xi, i, support2, buf);
+        const std::uint32_t* nb = buf.data();
+        const Real visc = fluid ? visc_fluid : visc_wall;
+        const Real diff_on = fluid ? 1.0 : 0.0;  // density diffusion between fluid particles only
+#pragma omp simd reduction(+ : ax, ay, az, drho, diff)
+        for (std::size_t k = 0; k < cnt; ++k) {
+          const std::uint32_t j = nb[k];
+          Real dx[D], r2 = 0, vr = 0, gdx = 0;
+          for (int d = 0; d < D; ++d) {
+            dx[d] = xi[d] - X[d][j];
+            r2 += dx[d] * dx[d];
+            vr += (vi[d] - V[d][j]) * dx[d];
+            gdx += gh[d] * dx[d];
+          }
+          const Real f = kernel.grad_factor_in_support(std::sqrt(r2));  // grad_i W_ij = f * dx
+          const Real pi_ij = vr < 0 ? -visc * vr / (0.5 * (rhoi + rho[j]) * (r2 + eta2)) : 0.0;
+          const Real coef = mass[j] * (pri + pr2[j] + pi_ij) * f;
+          ax -= coef * dx[0];
+          ay -= coef * dx[1];
+          if constexpr (D == 3) az -= coef * dx[D - 1];
+          drho += mass[j] * f * vr;
+          // (rho_j - rho_i - rho^H_ji) with rho^H_ji = gh . (x_j - x_i) = -gh . dx
+          diff += diff_on * (rho[j] - rhoi + gdx) * (-f) * vol[j];
         }
-      p_.a[i] = acc + g_;
+      }
+      p_.a[i][0] = ax + g_[0];
+      p_.a[i][1] = ay + g_[1];
+      if constexpr (D == 3) p_.a[i][D - 1] = az + g_[D - 1];
       p_.drho[i] = drho + diffusion * diff;
     }
   }
@@ -418,17 +488,15 @@ double Solver<D>::kinetic_energy() const {
 
 template <int D>
 double Solver<D>::mean_neighbours() const {
-  const auto& occupied = cells_.occupied_cells();
-  const auto& start = cells_.cell_start();
   const Real support2 = 4 * h_ * h_;
   long long total = 0;
-  for (const std::uint32_t c : occupied) {
-    const auto ranges = cells_.neighbour_ranges(c);
-    for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
-      if (!p_.is_fluid(i)) continue;
-      for (const auto& [b, e] : ranges)
-        for (std::uint32_t j = b; j < e; ++j)
-          if (j != i && (p_.x[i] - p_.x[j]).squaredNorm() < support2) ++total;
+  for (const std::uint32_t c : cells_.occupied_cells(0)) {
+    for (int block = 0; block < 2; ++block) {
+      const auto ranges = cells_.neighbour_ranges(block, c);
+      for (std::uint32_t i = cells_.begin(0, c); i < cells_.end(0, c); ++i)
+        for (const auto& [b, e] : ranges)
+          for (std::uint32_t j = b; j < e; ++j)
+            if (j != i && (p_.x[i] - p_.x[j]).squaredNorm() < support2) ++total;
     }
   }
   return static_cast<double>(total) / static_cast<double>(n_fluid_);
@@ -436,8 +504,11 @@ double Solver<D>::mean_neighbours() const {
 
 template <int D>
 std::size_t Solver<D>::bytes() const {
-  return p_.bytes() + cells_.bytes() + order_.capacity() * 4 + p_over_rho2_.capacity() * sizeof(Real) +
-         scratch_.capacity();
+  std::size_t view = (p_over_rho2_.capacity() + volume_of_.capacity()) * sizeof(Real);
+  for (int d = 0; d < D; ++d) view += (pos_[d].capacity() + vel_[d].capacity()) * sizeof(Real);
+  std::size_t buffers = 0;
+  for (const auto& b : neighbour_buffer_) buffers += b.capacity() * 4;
+  return p_.bytes() + cells_.bytes() + order_.capacity() * 4 + view + buffers + scratch_.capacity();
 }
 
 template ParticleSet<2> build_particles<2>(const SphCase&);

@@ -37,6 +37,20 @@ class CubicSpline {
     }
     return 0.0;
   }
+  /// value() and grad_factor() for 0 < r < 2h, written as selects so the pair loops vectorise.
+  Real value_in_support(Real r) const {
+    const Real q = r * inv_h_;
+    const Real t = 2.0 - q;
+    const Real inner = 1.0 - 1.5 * q * q + 0.75 * q * q * q;
+    return sigma_ * (q < 1.0 ? inner : 0.25 * t * t * t);
+  }
+  Real grad_factor_in_support(Real r) const {
+    const Real q = r * inv_h_;
+    const Real t = 2.0 - q;
+    const Real inner = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
+    const Real outer = -0.75 * sigma_ * inv_h_ * t * t / r;
+    return q < 1.0 ? inner : outer;
+  }
   /// (dW/dr)/r; finite at r -> 0 (limit -3 sigma / h^2).
   Real grad_factor(Real r) const {
     const Real q = r * inv_h_;
@@ -68,6 +82,15 @@ class WendlandC2 {
     if (q >= 2.0) return 0.0;
     const Real t = 1.0 - 0.5 * q;
     return alpha_ * t * t * t * t * (2.0 * q + 1.0);
+  }
+  Real value_in_support(Real r) const {
+    const Real q = r * inv_h_;
+    const Real t = 1.0 - 0.5 * q;
+    return alpha_ * t * t * t * t * (2.0 * q + 1.0);
+  }
+  Real grad_factor_in_support(Real r) const {
+    const Real t = 1.0 - 0.5 * r * inv_h_;
+    return -5.0 * alpha_ * inv_h_ * inv_h_ * t * t * t;
   }
   /// dW/dr = -5 alpha q (1 - q/2)^3 / h, so (dW/dr)/r = -5 alpha (1 - q/2)^3 / h^2.
   Real grad_factor(Real r) const {

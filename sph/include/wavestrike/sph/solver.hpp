@@ -17,6 +17,7 @@
 // with the Monaghan (1992) artificial viscosity Pi_ij and the Molteni & Colagrossi (2009) density
 // diffusion, whose hydrostatic part rho^H_ji is removed as in Fourtakas et al. (2019).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -108,7 +109,12 @@ class Solver {
   CellList<D> cells_;
   common::SimClock clock_;
   std::vector<std::uint32_t> order_;
-  std::vector<Real> p_over_rho2_;
+  // Interaction view, rebuilt after each sort: positions and velocities split by component (so the
+  // pair loops read unit-stride arrays and vectorise), p/rho^2 and the volume m/rho of every particle.
+  std::array<std::vector<Real>, D> pos_, vel_;
+  std::vector<Real> p_over_rho2_, volume_of_;
+  // Per-thread neighbour buffers (candidates that passed the 2h test), grown as needed, never shrunk.
+  std::vector<std::vector<std::uint32_t>> neighbour_buffer_;
   std::vector<char> scratch_;
   Vec<D> g_;
   Real h_, volume_, damping_ = 0, stable_dt_ = 0, initial_dt_ = 0;
