@@ -3,6 +3,7 @@ add_library(wavestrike_sph
   src/analysis.cpp
   src/case_config.cpp
   src/cell_list.cpp
+  src/contact.cpp
   src/geometry.cpp
   src/restart_io.cpp
   src/run.cpp

@@ -152,7 +152,7 @@ Real SphCase::gravity_magnitude() const {
 }
 
 const std::vector<std::string>& foreign_top_level_keys() {
-  static const std::vector<std::string> keys{"structure", "coupling", "contact"};
+  static const std::vector<std::string> keys{"structure", "coupling"};
   return keys;
 }
 
@@ -278,6 +278,10 @@ SphCase parse_sph_case(const CaseNode& root) {
       f.z_at_t2_high = s->real_or("z_at_t2_high", 2.70);
     }
   }
+
+  c.contact = parse_contact(root, c.dp);
+  if (c.contact.enabled && c.contact.dp_avg >= 2 * c.h())
+    root.map("contact").fail("dp_avg", "must be below the kernel support 2h = " + std::to_string(2 * c.h()) + " m");
 
   // Consistency checks that need several keys.
   const Real g = c.gravity_magnitude();

@@ -221,7 +221,45 @@ void Solver<D>::compute_rates() {
   with_kernel<D>(c_.kernel, h_, [&](const auto& k) {
     wall_pressure_pass(k);
     fluid_rate_pass(k);
+    if (nodes_ && c_.contact.enabled) contact_pass(k);
   });
+}
+
+// Particle-node contact (contact.hpp). A serial loop over the nodes, in node order: the few hundred
+// interface nodes cost little, and the sums stay independent of the thread count.
+template <int D>
+template <class K>
+void Solver<D>::contact_pass(const K& kernel) {
+  InterfaceNodes<D>& nodes = *nodes_;
+  nodes.force.assign(nodes.size(), Vec<D>::Zero());
+  const Real support2 = kernel.support() * kernel.support();
+  const Real n = c_.contact.exponent;
+  const Real w_ref = kernel.value(c_.contact.dp_avg);
+  const Real scale = c_.contact.stiffness * n / std::pow(w_ref, n);
+  for (std::size_t j = 0; j < nodes.size(); ++j) {
+    const Vec<D> xj = nodes.x[j];
+    if (!cells_.inside(xj)) continue;  // no fluid can be within 2h of a node outside the domain
+    Vec<D> fj = Vec<D>::Zero();
+    for (const auto& [b, e] : cells_.neighbour_ranges(0, cells_.cell_of(xj)))
+      for (std::uint32_t i = b; i < e; ++i) {
+        const Vec<D> dx = p_.x[i] - xj;
+        const Real r2 = dx.squaredNorm();
+        if (r2 >= support2 || r2 <= 0) continue;
+        const Real r = std::sqrt(r2);
+        const Real w = kernel.value(r);
+        // -grad_i W = -F dx points away from the node (F < 0).
+        const Vec<D> fi = (-volume_of_[i] * nodes.volume[j] * scale * std::pow(w, n - 1) * kernel.grad_factor(r)) * dx;
+        p_.a[i] += fi / p_.mass[i];
+        fj -= fi;
+      }
+    nodes.force[j] = fj;
+  }
+}
+
+template <int D>
+void Solver<D>::update_contact() {
+  compute_rates();
+  check_state_and_update_dt();
 }
 
 namespace {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "wavestrike/common/case_file.hpp"
+#include "wavestrike/sph/contact.hpp"
 #include "wavestrike/sph/geometry.hpp"
 #include "wavestrike/sph/kernels.hpp"
 
@@ -86,6 +87,7 @@ struct SphCase {
   FailureChecks checks;
   HydrostaticAnalysis hydrostatic;
   SurgeFrontAnalysis surge_front;
+  ContactSettings contact;  ///< particle-node contact (coupled runs)
 
   Real h() const { return h_over_dp * dp; }
   Real gravity_magnitude() const;
@@ -95,7 +97,7 @@ struct SphCase {
 SphCase load_sph_case(const std::string& path);
 SphCase parse_sph_case(const common::CaseNode& root);
 
-/// Top-level keys that belong to other programs of a coupled case (ignored by the SPH program).
+/// Top-level keys that belong to the other programs of a coupled case (ignored by the SPH program).
 const std::vector<std::string>& foreign_top_level_keys();
 
 }  // namespace wavestrike::sph

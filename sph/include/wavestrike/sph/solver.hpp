@@ -27,6 +27,7 @@
 #include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/sph/case_config.hpp"
 #include "wavestrike/sph/cell_list.hpp"
+#include "wavestrike/sph/contact.hpp"
 #include "wavestrike/sph/equation_of_state.hpp"
 #include "wavestrike/sph/particles.hpp"
 
@@ -90,6 +91,13 @@ class Solver {
   /// Recomputes the cell order, pressures and rates at the current state (after a restart load).
   void refresh_rates();
 
+  /// Interface nodes of a coupled run (not owned; null: none). Their positions, velocities and volumes
+  /// are read when the rates are computed, and their `force` is filled with the contact force of the
+  /// fluid on each node (the reaction of the force on the particles). Set them before step().
+  void set_interface_nodes(InterfaceNodes<D>* nodes) { nodes_ = nodes; }
+  /// Computes the contact forces of the current state again (after the nodes moved, before a step).
+  void update_contact();
+
  private:
   void sort_by_cell();
   void update_walls(Real t);
@@ -98,6 +106,8 @@ class Solver {
   void wall_pressure_pass(const K& kernel);
   template <class K>
   void fluid_rate_pass(const K& kernel);
+  template <class K>
+  void contact_pass(const K& kernel);
   void check_state_and_update_dt();
   static constexpr std::int64_t kEulerInterval = 40;
   template <class T>
@@ -120,6 +130,7 @@ class Solver {
   Real h_, volume_, damping_ = 0, stable_dt_ = 0, initial_dt_ = 0;
   Real dt_prev_ = 0;  ///< length of the previous step [s]; 0 before the first step (forces an Euler step)
   std::size_t n_fluid_ = 0;
+  InterfaceNodes<D>* nodes_ = nullptr;
 };
 
 }  // namespace wavestrike::sph
