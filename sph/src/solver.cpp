@@ -221,6 +221,7 @@ void Solver<D>::compute_rates() {
   with_kernel<D>(c_.kernel, h_, [&](const auto& k) {
     wall_pressure_pass(k);
     fluid_rate_pass(k);
+    contact_added_.clear();
     if (nodes_ && c_.contact.enabled) contact_pass(k);
   });
 }
@@ -249,7 +250,9 @@ void Solver<D>::contact_pass(const K& kernel) {
         const Real w = kernel.value(r);
         // -grad_i W = -F dx points away from the node (F < 0).
         const Vec<D> fi = (-volume_of_[i] * nodes.volume[j] * scale * std::pow(w, n - 1) * kernel.grad_factor(r)) * dx;
-        p_.a[i] += fi / p_.mass[i];
+        const Vec<D> da = fi / p_.mass[i];
+        p_.a[i] += da;
+        contact_added_.emplace_back(i, da);
         fj -= fi;
       }
     nodes.force[j] = fj;
@@ -258,7 +261,11 @@ void Solver<D>::contact_pass(const K& kernel) {
 
 template <int D>
 void Solver<D>::update_contact() {
-  compute_rates();
+  // The particles have not moved since the rates were computed (the cell order still holds): take the
+  // old contact accelerations out and add those of the nodes' new positions.
+  for (const auto& [i, da] : contact_added_) p_.a[i] -= da;
+  contact_added_.clear();
+  if (nodes_ && c_.contact.enabled) with_kernel<D>(c_.kernel, h_, [&](const auto& k) { contact_pass(k); });
   check_state_and_update_dt();
 }
 

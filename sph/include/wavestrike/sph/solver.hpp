@@ -131,6 +131,9 @@ class Solver {
   Real dt_prev_ = 0;  ///< length of the previous step [s]; 0 before the first step (forces an Euler step)
   std::size_t n_fluid_ = 0;
   InterfaceNodes<D>* nodes_ = nullptr;
+  /// Contact accelerations added by the last contact pass (particle index, delta a), so that
+  /// update_contact() can replace them without recomputing the fluid rates.
+  std::vector<std::pair<std::uint32_t, Vec<D>>> contact_added_;
 };
 
 }  // namespace wavestrike::sph
