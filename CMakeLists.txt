@@ -29,7 +29,10 @@ find_package(spdlog REQUIRED)
 # Compiler warnings and optimisation, as a usage-requirement target rather than global flags.
 add_library(wavestrike_build_flags INTERFACE)
 target_compile_options(wavestrike_build_flags INTERFACE -Wall -Wextra -Wpedantic
-  $<$<CONFIG:Release>:-O3> $<$<CONFIG:RelWithDebInfo>:-O2>)
+  $<$<CONFIG:Release>:-O3> $<$<CONFIG:RelWithDebInfo>:-O2>
+  # sqrt without errno (lets the pair loops use the vector square root) and FMA contraction; neither
+  # changes results between thread counts, since every thread runs the same instructions.
+  -fno-math-errno -ffp-contract=fast)
 if(WAVESTRIKE_NATIVE)
   target_compile_options(wavestrike_build_flags INTERFACE -march=native)
 endif()
