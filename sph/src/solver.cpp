@@ -1,5 +1,6 @@
 #include "wavestrike/sph/solver.hpp"
 
+#include <immintrin.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -270,19 +271,41 @@ void Solver<D>::update_contact() {
 }
 
 namespace {
-/// Candidates of `ranges` within the support of particle i (given as xi), excluding i itself, appended
-/// branch-free to buf (the 2h test mispredicts too often to be a branch). Returns the count.
+/// Candidates of `ranges` within the support of particle i (given as xi), excluding i itself, written
+/// to buf in index order. Returns the count. The 2h test mispredicts too often to be a branch: the
+/// scalar form appends branch-free, and with AVX-512 eight candidates are tested and compressed at once
+/// (register compress then a plain store: the memory form of vpcompressd is microcoded on some cores).
+/// Both forms give the same list.
 template <int D, std::size_t R>
 std::size_t gather_neighbours(const std::array<std::pair<std::uint32_t, std::uint32_t>, R>& ranges,
                               const std::array<const Real*, D>& X, const Real* xi, std::uint32_t self,
                               Real support2, std::vector<std::uint32_t>& buf) {
   std::size_t total = 0;
   for (const auto& [b, e] : ranges) total += e - b;
-  if (buf.size() < total) buf.resize(total + 64);
+  if (buf.size() < total + 16) buf.resize(total + 64);
   std::uint32_t* out = buf.data();
   std::size_t cnt = 0;
-  for (const auto& [b, e] : ranges)
-    for (std::uint32_t j = b; j < e; ++j) {
+  for (const auto& [b, e] : ranges) {
+    std::uint32_t j = b;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    const __m512d s2 = _mm512_set1_pd(support2);
+    __m512d xv[D];
+    for (int d = 0; d < D; ++d) xv[d] = _mm512_set1_pd(xi[d]);
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    for (; j + 8 <= e; j += 8) {
+      __m512d r2 = _mm512_setzero_pd();
+      for (int d = 0; d < D; ++d) {
+        const __m512d dx = _mm512_sub_pd(xv[d], _mm512_loadu_pd(X[d] + j));
+        r2 = _mm512_fmadd_pd(dx, dx, r2);
+      }
+      __mmask8 m = _mm512_cmp_pd_mask(r2, s2, _CMP_LT_OQ);
+      if (self >= j && self < j + 8) m = static_cast<__mmask8>(m & ~(1u << (self - j)));
+      const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), lane);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + cnt), _mm256_maskz_compress_epi32(m, idx));
+      cnt += static_cast<std::size_t>(__builtin_popcount(m));
+    }
+#endif
+    for (; j < e; ++j) {
       Real r2 = 0;
       for (int d = 0; d < D; ++d) {
         const Real dx = xi[d] - X[d][j];
@@ -291,6 +314,7 @@ std::size_t gather_neighbours(const std::array<std::pair<std::uint32_t, std::uin
       out[cnt] = j;
       cnt += static_cast<std::size_t>((r2 < support2) & (j != self));
     }
+  }
   return cnt;
 }
 }  // namespace
