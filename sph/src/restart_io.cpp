@@ -34,6 +34,7 @@ void write_restart(const Solver<D>& s, const std::string& path, const std::strin
   r.integers["ticks"] = {s.clock().ticks()};
   r.integers["step"] = {s.clock().step()};
   r.reals["initial_dt"] = {s.initial_dt()};
+  r.reals["particle_spacing"] = {s.config().dp};
   r.reals["x"] = flatten<D>(p.x);
   r.reals["v"] = flatten<D>(p.v);
   r.reals["a"] = flatten<D>(p.a);
@@ -66,6 +67,13 @@ Solver<D> read_restart(const SphCase& c, const std::string& path) {
   if (r.integer_scalar("dimension") != D)
     throw std::runtime_error(path + ": restart file is " + std::to_string(r.integer_scalar("dimension")) +
                              "D but the case is " + std::to_string(D) + "D");
+  // A restart belongs to one case: the same name and particle spacing (the particles of another case
+  // would run under this case's walls, motions and checks).
+  if (r.text("case") != c.name)
+    throw std::runtime_error(path + ": restart file is of case '" + r.text("case") + "', not of '" + c.name + "'");
+  if (r.real_scalar("particle_spacing") != c.dp)
+    throw std::runtime_error(path + ": restart file has particle spacing " + std::to_string(r.real_scalar("particle_spacing")) +
+                             " m but the case has " + std::to_string(c.dp) + " m");
   ParticleSet<D> p;
   const std::size_t n = r.real_array("rho").size();
   p.resize(n);

@@ -168,7 +168,7 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
                          {"density_diffusion", c.delta},
                          {"wall_viscosity", c.wall_viscosity},
                          {"cfl", c.cfl},
-                         {"time_integration", "kick-drift-kick velocity Verlet"},
+                         {"time_integration", "two-step Verlet, Euler step every 40 (Crespo et al. 2015)"},
                          {"walls", "dummy particles with Adami (2012) pressure extrapolation"}};
   if (opt.restart) summary["restart_from"] = *opt.restart;
 

@@ -26,10 +26,14 @@ class CellList {
   /// that neighbour ranges never need bounds checks.
   void setup(const Vec<D>& lo, const Vec<D>& hi, Real cell_size);
 
-  /// True if x lies inside the gridded domain.
+  /// True if x lies in an inner (non-padding) cell of the grid. Decided on the cell coordinate itself,
+  /// so that a point just below the upper bound cannot round into the padding cell.
   bool inside(const Vec<D>& x) const {
-    for (int d = 0; d < D; ++d)
-      if (!(x[d] >= lo_[d] && x[d] < hi_[d])) return false;
+    for (int d = 0; d < D; ++d) {
+      const Real s = (x[d] - lo_[d]) * inv_size_;
+      if (!(s >= 0.0 && s < static_cast<Real>(n_[d] - 2))) return false;  // also false for NaN
+      if (static_cast<int>(s) + 1 > n_[d] - 2) return false;
+    }
     return true;
   }
   std::uint32_t cell_of(const Vec<D>& x) const {
