@@ -22,7 +22,11 @@ class SimClock {
     if (!(seconds >= 0.0) || seconds > 9.0e6) throw std::range_error("SimClock: time out of range");
     return static_cast<std::int64_t>(std::llround(seconds / kTick));
   }
-  static double seconds(std::int64_t ticks) { return static_cast<double>(ticks) * kTick; }
+  /// ticks / 1e12, correctly rounded: a time that is a whole number of ticks, such as a case's end
+  /// time 0.05 s, comes back as exactly the double the case file's decimal reads as (ticks * 1e-12
+  /// would be off by one ulp for many such times, and `t == t_end` would fail).
+  static double seconds(std::int64_t ticks) { return static_cast<double>(ticks) / kTicksPerSecond; }
+  static constexpr double kTicksPerSecond = 1e12;
 
   std::int64_t ticks() const { return ticks_; }
   std::int64_t step() const { return step_; }
