@@ -39,6 +39,10 @@ if(WAVESTRIKE_ENABLE_ASAN)
 endif()
 add_library(wavestrike::build_flags ALIAS wavestrike_build_flags)
 
+# All programs side by side in build/bin: the `wavestrike` launcher finds the programs of a coupled job
+# (coupler, sph, fe back ends) next to itself, as in an installed bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 set(WAVESTRIKE_SCRIPTS_DIR "${PROJECT_SOURCE_DIR}/scripts")
 
 add_subdirectory(adapters)
