@@ -5,3 +5,7 @@ add_subdirectory(common)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/CMakeLists.txt)
   add_subdirectory(coupling)
 endif()
+# fake_fe/ the `fake` structure back end (prescribed motion) used by the coupling tests
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fake_fe/CMakeLists.txt)
+  add_subdirectory(fake_fe)
+endif()

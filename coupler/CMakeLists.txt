@@ -1,1 +1,15 @@
-# coupler: see README
+# coupler/: the coupler library (case section, schedule, run loop), the wavestrike-coupler program and
+# the `wavestrike` launcher. Every program of a job is put in ${CMAKE_BINARY_DIR}/bin by the top-level
+# CMakeLists, because the launcher finds its sibling programs next to itself.
+add_library(wavestrike_coupler
+  src/coupling_case.cpp
+  src/schedule.cpp
+  src/coupler.cpp)
+add_library(wavestrike::coupler ALIAS wavestrike_coupler)
+target_include_directories(wavestrike_coupler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(wavestrike_coupler
+  PUBLIC wavestrike::common wavestrike::coupling
+  PRIVATE fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json wavestrike::build_flags)
+
+add_executable(wavestrike-coupler src/coupler_main.cpp)
+target_link_libraries(wavestrike-coupler PRIVATE wavestrike::coupler CLI11::CLI11 wavestrike::build_flags)

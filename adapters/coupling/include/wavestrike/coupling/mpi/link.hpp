@@ -1,0 +1,78 @@
+#pragma once
+// One end of a coupling link: messages to and from the leader (rank 0) of the remote group of an
+// intercommunicator. Sends never block (MPI_Isend, buffer kept until complete); receives wait with a
+// deadline and without burning a core: MPI_Iprobe and a short sleep (20 us growing to 200 us), so on
+// a 2-core machine a waiting process leaves the core to the one computing.
+
+#include <mpi.h>
+
+#include <list>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "wavestrike/coupling/protocol.hpp"
+
+namespace wavestrike::coupling::mpi {
+
+/// The other side asked to stop the job (an AbortJob message). what() is its reason, with role and rank.
+class RemoteAbort : public std::runtime_error {
+ public:
+  RemoteAbort(const AbortJob& m);
+  AbortJob message;
+};
+
+/// No message within the deadline.
+class WaitTimeout : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Sleeps between probes: 20 us at first, doubling to 200 us, so short waits stay short and long
+/// waits cost almost no CPU.
+class Backoff {
+ public:
+  void sleep();
+  void reset() { us_ = 20; }
+
+ private:
+  long us_ = 20;
+};
+
+class Link {
+ public:
+  Link() = default;
+  Link(MPI_Comm inter, std::string remote_name) : comm_(inter), remote_name_(std::move(remote_name)) {}
+  Link(const Link&) = delete;
+  Link& operator=(const Link&) = delete;
+  Link(Link&&) = default;
+  Link& operator=(Link&&) = default;
+
+  const std::string& remote_name() const { return remote_name_; }
+
+  /// Queues a message to the remote leader; the kind is the MPI tag.
+  void send(MessageKind kind, Bytes bytes);
+  /// Completes what it can of the queued sends; true when none are left.
+  bool progress_sends();
+  /// Waits up to timeout_s for every queued send to complete; false on timeout.
+  bool drain_sends(double timeout_s);
+
+  /// Waits for the next message from the remote leader and returns it. While waiting it also looks
+  /// for an AbortJob from any rank of this link's remote group and of every link in `watch`, and
+  /// throws RemoteAbort when it sees one; throws WaitTimeout naming `waiting_for` after timeout_s.
+  Bytes receive(double timeout_s, const std::string& waiting_for, std::span<Link* const> watch = {});
+
+  /// An AbortJob waiting from any rank of the remote group: throws RemoteAbort. Never blocks.
+  void check_abort();
+
+ private:
+  struct Pending {
+    Bytes bytes;
+    MPI_Request request;
+  };
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  std::string remote_name_;
+  std::list<Pending> pending_;  // std::list: a buffer must not move while its send is in flight
+};
+
+}  // namespace wavestrike::coupling::mpi
