@@ -195,7 +195,7 @@ void Run::handshake() {
 
   history_ = common::HistoryWriter(
       out_ + "/history.csv",
-      {{"window", "-"}, {"phase", "0 relaxation, 1 transient"}, {"t", "s"}, {"dt", "s"}, {"n_sub", "-"},
+      {{"window", "-"}, {"phase", "0=relaxation/1=transient"}, {"t", "s"}, {"dt", "s"}, {"n_sub", "-"},
        {"dt_sph", "s"}, {"dt_fe", "s"}, {"force_x", "N"}, {"force_y", "N"}, {"force_z", "N"},
        {"work_structure", "J"}, {"work_structure_total", "J"}, {"work_fluid", "J"}, {"work_fluid_total", "J"}});
 }

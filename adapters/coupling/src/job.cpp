@@ -151,9 +151,9 @@ void abort_job(const JobComms& c, long long window, const std::string& reason, i
   stop_everything(exit_code);
 }
 
-void abort_silently(const JobComms& c, long long window, const std::string& reason) {
-  print_reason(c, window, reason);
-  stop_everything(common::kExitRunFailed);
+void abort_silently(const JobComms& c, long long window, const std::string& reason, int exit_code, bool print) {
+  if (print) print_reason(c, window, reason);
+  stop_everything(exit_code);
 }
 
 }  // namespace wavestrike::coupling::mpi

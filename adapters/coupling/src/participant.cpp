@@ -116,7 +116,11 @@ class Participant::Impl {
     wait_request(r, "reduction of the contact forces");
   }
 
-  double timeout_s() const { return initialized_ ? setup_.window_timeout_s : kHandshakeTimeout_s; }
+  // Longer than the coupler's deadline, so that when a program hangs the coupler, which knows who is
+  // late, reports it first; a participant's own timeout then only fires when the coupler is gone.
+  double timeout_s() const {
+    return initialized_ ? 1.5 * setup_.window_timeout_s + 2.0 : kHandshakeTimeout_s + 30.0;
+  }
 
   /// Leader: the next message from the coupler; every rank: the same bytes.
   Bytes next_from_coupler(const std::string& waiting_for) {
@@ -237,7 +241,7 @@ class Participant::Impl {
   bool have_nodes_ = false;
   Hello hello_;
   bool initialized_ = false, finalized_ = false, ended_ = false;
-  std::int64_t window_ = 0;
+  std::int64_t window_ = -1;  // -1 until the handshake is done
   int skew_ = 0;
   Phase phase_ = Phase::transient;
   std::int64_t t_ticks_ = 0;
@@ -319,7 +323,11 @@ void Participant::initialize() {
   } catch (const ProtocolError& e) {
     m.fail(e.what());
   }
-  if (!w.accepted) m.fail_from_coupler("the coupler rejected this job: " + w.error);
+  // A rejection is bad input (wrong case file, wrong programs): exit code 2 like the coupler's, and
+  // one message per program, not one per rank.
+  if (!w.accepted)
+    mpi::abort_silently(m.comms_, -1, "the coupler rejected this job: " + w.error, common::kExitBadInput,
+                        m.is_leader());
   m.setup_ = std::move(w.setup);
   m.phase_ = m.setup_.relaxation_ticks > 0 ? Phase::relaxation : Phase::transient;
   m.t_ticks_ = 0;

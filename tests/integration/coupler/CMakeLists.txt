@@ -3,3 +3,16 @@ add_executable(wavestrike-fake-sph fake_sph_main.cpp)
 target_include_directories(wavestrike-fake-sph PRIVATE ${PROJECT_SOURCE_DIR}/adapters/fake_fe)
 target_link_libraries(wavestrike-fake-sph PRIVATE wavestrike::coupling wavestrike::common CLI11::CLI11
   nlohmann_json::nlohmann_json wavestrike::build_flags)
+
+# One gtest program; each test runs one mpirun job (a few seconds at most) with mpirun --timeout 30.
+add_executable(coupler_integration_tests test_coupled_job.cpp)
+target_link_libraries(coupler_integration_tests PRIVATE wavestrike::common GTest::gtest_main
+  nlohmann_json::nlohmann_json wavestrike::build_flags)
+target_compile_definitions(coupler_integration_tests PRIVATE
+  WAVESTRIKE_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+  WAVESTRIKE_COUPLER_EXE="$<TARGET_FILE:wavestrike-coupler>"
+  WAVESTRIKE_FAKE_SPH_EXE="$<TARGET_FILE:wavestrike-fake-sph>"
+  WAVESTRIKE_FAKE_FE_EXE="$<TARGET_FILE:wavestrike-fake-fe>"
+  WAVESTRIKE_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/runs")
+add_dependencies(coupler_integration_tests wavestrike-coupler wavestrike-fake-sph wavestrike-fake-fe)
+gtest_discover_tests(coupler_integration_tests PROPERTIES LABELS integration TIMEOUT 60)

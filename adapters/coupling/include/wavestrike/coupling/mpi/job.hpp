@@ -41,6 +41,8 @@ void disconnect(JobComms& comms);
                             int exit_code = 3 /* common::kExitRunFailed */);
 
 /// Like abort_job() but without telling anyone (used when the reason came from the other side).
-[[noreturn]] void abort_silently(const JobComms& comms, long long window, const std::string& reason);
+/// With print_reason false only the exit happens (the other ranks of a group whose rank 0 prints).
+[[noreturn]] void abort_silently(const JobComms& comms, long long window, const std::string& reason,
+                                 int exit_code = 3 /* common::kExitRunFailed */, bool print_reason = true);
 
 }  // namespace wavestrike::coupling::mpi
