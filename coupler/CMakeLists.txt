@@ -4,7 +4,9 @@
 add_library(wavestrike_coupler
   src/coupling_case.cpp
   src/schedule.cpp
-  src/coupler.cpp)
+  src/coupler.cpp
+  src/launch_plan.cpp
+  src/run_summary.cpp)
 add_library(wavestrike::coupler ALIAS wavestrike_coupler)
 target_include_directories(wavestrike_coupler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wavestrike_coupler
@@ -13,3 +15,7 @@ target_link_libraries(wavestrike_coupler
 
 add_executable(wavestrike-coupler src/coupler_main.cpp)
 target_link_libraries(wavestrike-coupler PRIVATE wavestrike::coupler CLI11::CLI11 wavestrike::build_flags)
+
+add_executable(wavestrike src/launcher_main.cpp)
+target_link_libraries(wavestrike PRIVATE wavestrike::coupler CLI11::CLI11 nlohmann_json::nlohmann_json
+  wavestrike::build_flags)

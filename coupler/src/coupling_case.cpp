@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "wavestrike/common/sim_clock.hpp"
+#include "wavestrike/coupler/backends.hpp"
 
 namespace wavestrike::coupler {
 
@@ -49,13 +50,9 @@ CouplingCase CouplingCase::from_node(const CaseNode& root) {
 
   if (auto structure = root.optional_map("structure")) {
     c.backend = structure->text("backend");
-    bool known = false;
-    std::string list;
-    for (const char* b : kBackendNames) {
-      known = known || c.backend == b;
-      list += (list.empty() ? "" : ", ") + std::string(b);
-    }
-    if (!known) structure->fail("backend", fmt::format("unknown structure back end '{}' (allowed: {})", c.backend, list));
+    if (!find_backend(c.backend))
+      structure->fail("backend",
+                      fmt::format("unknown structure back end '{}' (allowed: {})", c.backend, backend_names()));
   }
 
   const auto coupling = root.optional_map("coupling");

@@ -5,7 +5,7 @@ target_link_libraries(wavestrike-fake-sph PRIVATE wavestrike::coupling wavestrik
   nlohmann_json::nlohmann_json wavestrike::build_flags)
 
 # One gtest program; each test runs one mpirun job (a few seconds at most) with mpirun --timeout 30.
-add_executable(coupler_integration_tests test_coupled_job.cpp)
+add_executable(coupler_integration_tests test_coupled_job.cpp test_launcher.cpp)
 target_link_libraries(coupler_integration_tests PRIVATE wavestrike::common GTest::gtest_main
   nlohmann_json::nlohmann_json wavestrike::build_flags)
 target_compile_definitions(coupler_integration_tests PRIVATE
@@ -13,6 +13,7 @@ target_compile_definitions(coupler_integration_tests PRIVATE
   WAVESTRIKE_COUPLER_EXE="$<TARGET_FILE:wavestrike-coupler>"
   WAVESTRIKE_FAKE_SPH_EXE="$<TARGET_FILE:wavestrike-fake-sph>"
   WAVESTRIKE_FAKE_FE_EXE="$<TARGET_FILE:wavestrike-fake-fe>"
+  WAVESTRIKE_LAUNCHER_EXE="$<TARGET_FILE:wavestrike>"
   WAVESTRIKE_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/runs")
-add_dependencies(coupler_integration_tests wavestrike-coupler wavestrike-fake-sph wavestrike-fake-fe)
+add_dependencies(coupler_integration_tests wavestrike wavestrike-coupler wavestrike-fake-sph wavestrike-fake-fe)
 gtest_discover_tests(coupler_integration_tests PROPERTIES LABELS integration TIMEOUT 60)

@@ -3,7 +3,8 @@ add_executable(coupler_unit_tests
   test_protocol.cpp
   test_window.cpp
   test_schedule.cpp
-  test_coupling_case.cpp)
+  test_coupling_case.cpp
+  test_launch_plan.cpp)
 target_link_libraries(coupler_unit_tests PRIVATE wavestrike::coupler wavestrike::coupling GTest::gtest_main
   wavestrike::build_flags)
 gtest_discover_tests(coupler_unit_tests PROPERTIES LABELS unit TIMEOUT 30)

@@ -36,7 +36,4 @@ struct CouplingCase {
   static CouplingCase from_node(const common::CaseNode& root);
 };
 
-/// Back ends the `structure.backend` key may name (the launcher maps each to its program).
-inline constexpr const char* kBackendNames[] = {"fe", "fake"};
-
 }  // namespace wavestrike::coupler

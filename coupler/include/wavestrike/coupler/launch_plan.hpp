@@ -1,0 +1,46 @@
+#pragma once
+// What `wavestrike run` starts: the command line of the job (one mpirun MPMD line for a coupled case,
+// wavestrike-sph alone for a fluid-only one), the threads per SPH rank, and the rank -> role layout
+// for messages. A pure function of the case and the options, so it is unit-tested.
+
+#include <string>
+#include <vector>
+
+#include "wavestrike/coupler/coupling_case.hpp"
+
+namespace wavestrike::coupler {
+
+struct LaunchOptions {
+  std::string case_file;
+  std::string out_dir;
+  std::string bin_dir;                      ///< where the programs are (the launcher's own folder)
+  int sph_ranks = 1;
+  int cores = 1;                            ///< cores for the whole job
+  double timeout_s = 86400.0;               ///< mpirun --timeout; 0: none
+  std::string sph_program = "wavestrike-sph";  ///< a name in bin_dir, or a path
+  std::string mpiexec = "mpirun";
+  bool as_root = false;                     ///< adds --allow-run-as-root
+};
+
+struct LaunchPlan {
+  std::vector<std::string> argv;  ///< the command, argv[0] first
+  bool coupled = false;
+  int sph_threads = 1;            ///< OMP_NUM_THREADS of each SPH rank
+  bool oversubscribe = false;
+  std::vector<std::string> programs;  ///< every program the command runs (to check they exist)
+  std::string sph_out, fe_out, coupler_out;
+
+  /// Role of MPI_COMM_WORLD rank r: "coupler", "sph" or "fe".
+  std::string role_of_rank(int r) const;
+  int sph_ranks = 1;
+  /// The command as one shell-quoted line (for logs and --dry-run).
+  std::string command_line() const;
+};
+
+LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o);
+
+/// mpirun names failed processes by world rank only ("process rank 3 ... exited on signal 9"): the
+/// line with the role added ("... [rank 3 = fe]"), or the line unchanged when it names no rank.
+std::string annotate_ranks(const std::string& line, const LaunchPlan& plan);
+
+}  // namespace wavestrike::coupler

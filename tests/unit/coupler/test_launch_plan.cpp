@@ -1,0 +1,131 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "wavestrike/common/case_file.hpp"
+#include "wavestrike/coupler/backends.hpp"
+#include "wavestrike/coupler/launch_plan.hpp"
+#include "wavestrike/coupler/run_summary.hpp"
+
+using namespace wavestrike::coupler;
+using wavestrike::common::CaseNode;
+
+namespace {
+CouplingCase parse(const std::string& yaml) {
+  return CouplingCase::from_node(CaseNode::load_string(yaml, "cases/slam/case.yaml"));
+}
+
+LaunchOptions options(int sph_ranks, int cores) {
+  LaunchOptions o;
+  o.case_file = "cases/slam/case.yaml";
+  o.out_dir = "out";
+  o.bin_dir = "/opt/ws/bin";
+  o.sph_ranks = sph_ranks;
+  o.cores = cores;
+  o.timeout_s = 600;
+  return o;
+}
+
+bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+}  // namespace
+
+TEST(LaunchPlan, CoupledCaseIsOneMpmdLine) {
+  LaunchOptions o = options(2, 8);
+  o.as_root = true;
+  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), o);
+  EXPECT_TRUE(p.coupled);
+  EXPECT_EQ(p.command_line(),
+            "mpirun --allow-run-as-root --timeout 600 --mca mpi_yield_when_idle 1 "
+            "-np 1 /opt/ws/bin/wavestrike-coupler cases/slam/case.yaml --out out/coupler : "
+            "-np 2 env OMP_NUM_THREADS=3 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out/sph : "
+            "-np 1 env OMP_NUM_THREADS=1 /opt/ws/bin/wavestrike-fe cases/slam/case.yaml --out out/fe");
+  EXPECT_EQ(p.sph_threads, 3);  // (8 cores - 1 for FE) / 2 ranks
+  EXPECT_FALSE(p.oversubscribe);
+  EXPECT_EQ(p.role_of_rank(0), "coupler");
+  EXPECT_EQ(p.role_of_rank(1), "sph");
+  EXPECT_EQ(p.role_of_rank(2), "sph");
+  EXPECT_EQ(p.role_of_rank(3), "fe");
+}
+
+TEST(LaunchPlan, TwoCoresOversubscribeWithOneSphThread) {
+  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fake}\n"), options(1, 2));
+  EXPECT_TRUE(p.oversubscribe);
+  EXPECT_TRUE(has(p.argv, "--oversubscribe"));
+  EXPECT_FALSE(has(p.argv, "--allow-run-as-root"));
+  EXPECT_EQ(p.sph_threads, 1);
+  EXPECT_TRUE(has(p.argv, "/opt/ws/bin/wavestrike-fake-fe"));  // backend fake -> its program
+}
+
+TEST(LaunchPlan, EveryBackendMapsToItsProgram) {
+  for (const Backend& b : kBackends) {
+    const LaunchPlan p =
+        plan_launch(parse(std::string("time: {end: 1}\nstructure: {backend: ") + b.name + "}\n"), options(1, 4));
+    EXPECT_EQ(p.programs.at(2), std::string("/opt/ws/bin/") + b.program);
+  }
+}
+
+TEST(LaunchPlan, FluidOnlyCaseRunsSphAlone) {
+  const CouplingCase c = parse("time: {end: 1}\nsph: {dp: 0.01}\n");
+  LaunchPlan p = plan_launch(c, options(1, 4));
+  EXPECT_FALSE(p.coupled);
+  EXPECT_EQ(p.command_line(), "env OMP_NUM_THREADS=4 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out");
+  p = plan_launch(c, options(2, 4));
+  EXPECT_EQ(p.command_line(),
+            "mpirun --timeout 600 --mca mpi_yield_when_idle 1 -np 2 env OMP_NUM_THREADS=2 "
+            "/opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out");
+  EXPECT_EQ(p.role_of_rank(1), "sph");
+}
+
+TEST(LaunchPlan, SphProgramMayBeAPathAndArgumentsAreQuoted) {
+  LaunchOptions o = options(1, 4);
+  o.sph_program = "/tmp/my sph";
+  o.timeout_s = 0;
+  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), o);
+  EXPECT_TRUE(has(p.argv, "/tmp/my sph"));
+  EXPECT_FALSE(has(p.argv, "--timeout"));
+  EXPECT_NE(p.command_line().find("'/tmp/my sph'"), std::string::npos);
+}
+
+TEST(LaunchPlan, MpirunRankMessagesGetTheirRole) {
+  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), options(2, 4));
+  EXPECT_EQ(annotate_ranks("mpirun noticed that process rank 3 with PID 0 on node vm exited on signal 9 (Killed).", p),
+            "mpirun noticed that process rank 3 with PID 0 on node vm exited on signal 9 (Killed). [rank 3 = fe]");
+  EXPECT_EQ(annotate_ranks("MPI_ABORT was invoked on rank 1 in communicator MPI_COMM_WORLD", p),
+            "MPI_ABORT was invoked on rank 1 in communicator MPI_COMM_WORLD [rank 1 = sph]");
+  EXPECT_EQ(annotate_ranks("  Process name: [[4711,1],0]", p), "  Process name: [[4711,1],0] [rank 0 = coupler]");
+  EXPECT_EQ(annotate_ranks("[coupler] info: window 3", p), "[coupler] info: window 3");
+}
+
+TEST(RunSummary, CombinesTheParticipantsSummaries) {
+  const auto dir = std::filesystem::temp_directory_path() / "wavestrike_run_summary_test";
+  std::filesystem::remove_all(dir);
+  for (const char* d : {"coupler", "sph", "fe"}) std::filesystem::create_directories(dir / d);
+  std::ofstream(dir / "coupler/summary.json")
+      << R"({"status":"completed","windows":120,"t_end":0.5,"n_sub":{"mean":6.5,"max":9},
+            "wall":{"sph":{"compute_s":3.0,"wait_s":1.0},"fe":{"compute_s":2.0,"wait_s":2.5},
+                    "coupler":{"wait_for_sph_s":2.0,"wait_for_fe_s":1.5,"work_per_window_us":40}},
+            "energy":{"work_structure_J":-1.5}})";
+  std::ofstream(dir / "sph/summary.json") << R"({"status":"completed","metrics":{"peak_pressure":{"value":1e5}}})";
+  // fe wrote nothing (it crashed)
+  LaunchOptions o = options(1, 2);
+  o.out_dir = dir.string();
+  const CouplingCase c = parse("time: {end: 0.5}\nstructure: {backend: fe}\n");
+  const LaunchPlan p = plan_launch(c, o);
+  const auto j = combine_summaries(c, p, 0, 12.5);
+  EXPECT_EQ(j["case"], "slam");
+  EXPECT_EQ(j["status"], "failed");  // fe has no summary
+  EXPECT_EQ(j["windows"], 120);
+  EXPECT_EQ(j["mean_n_sub"], 6.5);
+  EXPECT_EQ(j["wall"]["sph_compute_s"], 3.0);
+  EXPECT_EQ(j["wall"]["fe_wait_s"], 2.5);
+  EXPECT_EQ(j["wall"]["coupler_wait_s"], 3.5);
+  EXPECT_EQ(j["metrics"]["sph"]["peak_pressure"]["value"], 1e5);
+  EXPECT_TRUE(j["metrics"]["fe"].is_null());
+  EXPECT_EQ(j["wall_time_s"], 12.5);
+  std::ofstream(dir / "fe/summary.json") << R"({"status":"completed","metrics":{}})";
+  EXPECT_EQ(combine_summaries(c, p, 0, 1.0)["status"], "completed");
+  EXPECT_EQ(combine_summaries(c, p, 3, 1.0)["status"], "failed");
+  std::filesystem::remove_all(dir);
+}
