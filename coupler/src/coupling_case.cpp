@@ -40,7 +40,7 @@ CouplingCase CouplingCase::load(const std::string& file) { return from_node(Case
 CouplingCase CouplingCase::from_node(const CaseNode& root) {
   CouplingCase c;
   c.file = root.file();
-  c.name = case_name(root.file());
+  c.name = root.has("name") ? root.text("name") : case_name(root.file());
 
   // time: owned jointly with the participants; the coupler reads only `end` (and `output_interval`
   // as the default of coupling.output_interval), so no allow_keys here.

@@ -1,6 +1,6 @@
 #pragma once
 // The part of a case file the coupler (and the launcher) read: the `coupling:` section, validated
-// strictly, plus `time.end` and `structure.backend`. Every other top-level section belongs to a
+// strictly, plus `name`, `time.end` (and `time.output_interval` as a default) and `structure.backend`. Every other top-level section belongs to a
 // participant (sph:, fe:, ...) and is ignored here, so one case file serves every program of a job.
 
 #include <cstdint>
@@ -20,7 +20,7 @@ struct NSubPolicy {
 
 struct CouplingCase {
   std::string file;        ///< the case file as given
-  std::string name;        ///< case name: the folder of cases/<name>/case.yaml, else the file stem
+  std::string name;        ///< the case's `name:`, else the folder of cases/<name>/case.yaml, else the file stem
   std::string backend;     ///< structure.backend; empty for a fluid-only case (no `structure:` section)
   std::int64_t end_ticks = 0;              ///< time.end of the transient phase
   std::int64_t output_interval_ticks = 0;  ///< windows end on every multiple of this (phase clock)
