@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -367,6 +369,11 @@ void Run::finish() {
                 {"max", n_sub_max_},
                 {"total_fe_steps", n_sub_total_}};
   s["wall_time_s"] = now - start_wall_;
+  // CPU time of the coupler process: far below its wall time when it waits without spinning.
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  s["cpu_s"] = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+               1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   s["wall"] = {
       {"sph", {{"compute_s", sph_times_.compute_s}, {"wait_s", sph_times_.wait_s}}},
       {"fe", {{"compute_s", fe_times_.compute_s}, {"wait_s", fe_times_.wait_s}}},

@@ -11,10 +11,12 @@
 //     dt_variation: 0.0    # relative: dt (1 + a sin(1.3 window))
 //     stiffness: 1.0e6     # k, N/m^4 (force per volume per depth)
 //     surface: 0.95        # s, m (up axis: y in 2D, z in 3D)
+//     busy_s: 0.0          # wall seconds of busy computing per window (a stand-in for the SPH step)
 //     fault: {window: 5, rank: 0, mode: kill}   # optional (see adapters/fake_fe/fault.hpp)
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -33,11 +35,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   coupling::Participant p(coupling::Role::sph, case_file, argc, argv);
-  double dt = 0, dt_variation = 0, stiffness = 0, surface = 0;
+  double dt = 0, dt_variation = 0, stiffness = 0, surface = 0, busy_s = 0;
   fake::Fault fault;
   try {
     const auto s = common::CaseNode::load_file(case_file).map("fake_sph");
-    s.allow_keys({"dt", "dt_variation", "stiffness", "surface", "fault"});
+    s.allow_keys({"dt", "dt_variation", "stiffness", "surface", "busy_s", "fault"});
+    busy_s = s.real_or("busy_s", 0.0, common::Bounds::closed(0.0, 10.0));
     dt = s.real("dt", common::Bounds::positive());
     dt_variation = s.real_or("dt_variation", 0.0, common::Bounds::closed(0.0, 0.9));
     stiffness = s.real_or("stiffness", 1e6, common::Bounds::non_negative());
@@ -67,6 +70,11 @@ int main(int argc, char** argv) {
     for (double& v : my_force) v *= share;
     if (fault.due(p) && fault.trigger(p, "fake sph")) my_force[0] = std::nan("");
     const coupling::Window w = p.send_forces(my_force, my_dt, work_previous);
+    if (busy_s > 0) {  // the SPH step, overlapping the FE sub-steps
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(busy_s);
+      volatile double sink = 0;
+      while (std::chrono::steady_clock::now() < until) sink = sink + 1.0;
+    }
     if (w.dt_ticks > common::SimClock::to_ticks_floor(my_dt) && p.rank() == 0)
       p.abort("the coupler's window (" + std::to_string(w.dt_ticks) + " ticks) is longer than dt_sph");
     work_previous = 0.0;

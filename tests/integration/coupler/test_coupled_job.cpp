@@ -194,3 +194,18 @@ TEST(CoupledJob, HangingParticipantHitsTheWindowTimeout) {
   expect_fails_fast(r);
   expect_contains(r, "coupler rank 0, window 5: no StructureState for window 5 from fe within 1.5 s");
 }
+
+TEST(CoupledJob, WaitingDoesNotBurnACore) {
+  // SPH computes (busy) 5 ms per window for 200 windows = 1 s; the coupler and the FE wait meanwhile.
+  const std::string dir = test_dir("no_spin");
+  const std::string c = write_file(dir + "/case.yaml", fake_case("", ", busy_s: 0.005", "{window_timeout_s: 10}", 0.02));
+  const JobResult r = run_fake_job(dir, c);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(dir + "/coupler/summary.json");
+  const double wall = s["wall_time_s"], cpu = s["cpu_s"];
+  EXPECT_GT(wall, 0.9);
+  // A spinning coupler would use ~ all of its wall time (or half, sharing a core with SPH).
+  EXPECT_LT(cpu, 0.25 * wall) << "coupler CPU " << cpu << " s over " << wall << " s wall";
+  // The FE waited most of the time: its wait time is measured, and is most of its wall time.
+  EXPECT_GT(s["wall"]["fe"]["wait_s"].get<double>(), 0.8);
+}
