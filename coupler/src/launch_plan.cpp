@@ -57,6 +57,11 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   const int ranks = o.sph_ranks + (p.coupled ? 2 : 0);
   p.oversubscribe = ranks > cores;
   const std::string omp = "OMP_NUM_THREADS=" + std::to_string(p.sph_threads);
+  // glibc returns freed blocks above its mmap/trim thresholds to the kernel, so a program that frees
+  // and reallocates multi-MB arrays every window (interface messages, particle arrays) pays the page
+  // faults again each time: 100k interface nodes cost 200 ms per window on a VM, 26 ms with memory
+  // kept (docs/notes/issue-4.md). Every program of the job keeps its freed memory.
+  const std::string keep_mmap = "MALLOC_MMAP_THRESHOLD_=33554432", keep_trim = "MALLOC_TRIM_THRESHOLD_=268435456";
 
   auto mpirun = [&] {
     std::vector<std::string> a{o.mpiexec};
@@ -75,11 +80,11 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
     p.sph_out = o.out_dir;
     p.programs = {sph};
     if (o.sph_ranks == 1) {
-      p.argv = {"env", omp, sph, case_file, "--out", o.out_dir};
+      p.argv = {"env", omp, keep_mmap, keep_trim, sph, case_file, "--out", o.out_dir};
     } else {
       p.argv = mpirun();
-      for (const std::string& s : {std::string("-np"), std::to_string(o.sph_ranks), std::string("env"), omp, sph,
-                                   case_file, std::string("--out"), o.out_dir})
+      for (const std::string& s : {std::string("-np"), std::to_string(o.sph_ranks), std::string("env"), omp, keep_mmap,
+                                   keep_trim, sph, case_file, std::string("--out"), o.out_dir})
         p.argv.push_back(s);
     }
     return p;
@@ -95,9 +100,9 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   p.fe_out = o.out_dir + "/fe";
   p.argv = mpirun();
   const std::vector<std::string> contexts[] = {
-      {"-np", "1", coupler, case_file, "--out", p.coupler_out},
-      {"-np", std::to_string(o.sph_ranks), "env", omp, sph, case_file, "--out", p.sph_out},
-      {"-np", "1", "env", "OMP_NUM_THREADS=1", fe, case_file, "--out", p.fe_out},
+      {"-np", "1", "env", keep_mmap, keep_trim, coupler, case_file, "--out", p.coupler_out},
+      {"-np", std::to_string(o.sph_ranks), "env", omp, keep_mmap, keep_trim, sph, case_file, "--out", p.sph_out},
+      {"-np", "1", "env", "OMP_NUM_THREADS=1", keep_mmap, keep_trim, fe, case_file, "--out", p.fe_out},
   };
   for (std::size_t i = 0; i < 3; ++i) {
     if (i) p.argv.push_back(":");

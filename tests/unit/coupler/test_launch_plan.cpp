@@ -38,9 +38,9 @@ TEST(LaunchPlan, CoupledCaseIsOneMpmdLine) {
   EXPECT_TRUE(p.coupled);
   EXPECT_EQ(p.command_line(),
             "mpirun --allow-run-as-root --timeout 600 --mca mpi_yield_when_idle 1 "
-            "-np 1 /opt/ws/bin/wavestrike-coupler cases/slam/case.yaml --out out/coupler : "
-            "-np 2 env OMP_NUM_THREADS=3 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out/sph : "
-            "-np 1 env OMP_NUM_THREADS=1 /opt/ws/bin/wavestrike-fe cases/slam/case.yaml --out out/fe");
+            "-np 1 env MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-coupler cases/slam/case.yaml --out out/coupler : "
+            "-np 2 env OMP_NUM_THREADS=3 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out/sph : "
+            "-np 1 env OMP_NUM_THREADS=1 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-fe cases/slam/case.yaml --out out/fe");
   EXPECT_EQ(p.sph_threads, 3);  // (8 cores - 1 for FE) / 2 ranks
   EXPECT_FALSE(p.oversubscribe);
   EXPECT_EQ(p.role_of_rank(0), "coupler");
@@ -70,10 +70,10 @@ TEST(LaunchPlan, FluidOnlyCaseRunsSphAlone) {
   const CouplingCase c = parse("time: {end: 1}\nsph: {dp: 0.01}\n");
   LaunchPlan p = plan_launch(c, options(1, 4));
   EXPECT_FALSE(p.coupled);
-  EXPECT_EQ(p.command_line(), "env OMP_NUM_THREADS=4 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out");
+  EXPECT_EQ(p.command_line(), "env OMP_NUM_THREADS=4 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out");
   p = plan_launch(c, options(2, 4));
   EXPECT_EQ(p.command_line(),
-            "mpirun --timeout 600 --mca mpi_yield_when_idle 1 -np 2 env OMP_NUM_THREADS=2 "
+            "mpirun --timeout 600 --mca mpi_yield_when_idle 1 -np 2 env OMP_NUM_THREADS=2 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 "
             "/opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out");
   EXPECT_EQ(p.role_of_rank(1), "sph");
 }
