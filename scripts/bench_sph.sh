@@ -6,7 +6,7 @@
 set -euo pipefail
 build=${1:-build}
 out=${2:-bench_sph.csv}
-bench="$build/sph/bench/wavestrike-sph-bench"
+bench="$build/bin/wavestrike-sph-bench"
 [ -x "$bench" ] || { echo "build first: $bench not found" >&2; exit 2; }
 "$bench" --header --dim 2 --particles 1e3 --steps 1 --warmup 0 | head -1 > "$out"
 run() {  # dim particles steps

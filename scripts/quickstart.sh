@@ -7,5 +7,5 @@ cd "$(dirname "$0")/.."
 bash scripts/install_dependencies.sh
 cmake --preset default
 cmake --build --preset default
-./build/sph/wavestrike-sph cases/dambreak_2d/case.yaml --out out/dambreak_2d
+./build/bin/wavestrike-sph cases/dambreak_2d/case.yaml --out out/dambreak_2d
 echo "quickstart: results in out/dambreak_2d (open particles.xdmf in ParaView; surge_front.png is the plot)"
