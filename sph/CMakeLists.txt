@@ -13,8 +13,9 @@ target_include_directories(wavestrike_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(wavestrike_sph PUBLIC wavestrike::common Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE wavestrike::build_flags)
 
-add_executable(wavestrike-sph main.cpp)
-target_link_libraries(wavestrike-sph PRIVATE wavestrike::sph CLI11::CLI11 wavestrike::build_flags)
+# The program alone links the coupling client (coupled_run.cpp): the SPH library never sees MPI.
+add_executable(wavestrike-sph main.cpp coupled_run.cpp)
+target_link_libraries(wavestrike-sph PRIVATE wavestrike::sph wavestrike::coupling CLI11::CLI11 wavestrike::build_flags)
 
 if(WAVESTRIKE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -2,9 +2,12 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
+
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/common/logging.hpp"
 #include "wavestrike/sph/case_config.hpp"
+#include "coupled_run.hpp"
 #include "wavestrike/sph/run.hpp"
 
 int main(int argc, char** argv) {
@@ -40,8 +43,20 @@ int main(int argc, char** argv) {
   try {
     c = wavestrike::sph::load_sph_case(case_file);
   } catch (const common::CaseError& e) {
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr) {
+      // Inside a coupled job: join it so that the coupler learns of the error and the job stops.
+      return wavestrike::sph::run_coupled(case_file, opt, argc, argv);
+    }
     spdlog::error("{}", e.what());
     return common::kExitBadInput;
+  }
+  if (c.coupled && !opt.check_only) {
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") == nullptr) {
+      spdlog::error("{}: the case has a structure; run the coupled job with `wavestrike run {} --out DIR`", case_file,
+                    case_file);
+      return common::kExitBadInput;
+    }
+    return wavestrike::sph::run_coupled(case_file, opt, argc, argv);
   }
   try {
     return wavestrike::sph::run_case(c, opt);

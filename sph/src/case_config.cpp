@@ -280,6 +280,9 @@ SphCase parse_sph_case(const CaseNode& root) {
   }
 
   c.contact = parse_contact(root, c.dp);
+  c.coupled = root.has("structure");
+  if (c.coupled && !c.contact.enabled)
+    root.fail("contact", "a case with a structure needs a contact section (stiffness, exponent, dp_avg)");
   if (c.contact.enabled && c.contact.dp_avg >= 2 * c.h())
     root.map("contact").fail("dp_avg", "must be below the kernel support 2h = " + std::to_string(2 * c.h()) + " m");
 

@@ -261,6 +261,13 @@ void Solver<D>::contact_pass(const K& kernel) {
 }
 
 template <int D>
+double Solver<D>::contact_work(Real dt) const {
+  double w = 0;
+  for (const auto& [i, da] : contact_added_) w += p_.mass[i] * da.dot(dt * p_.v[i] + 0.5 * dt * dt * p_.a[i]);
+  return w;
+}
+
+template <int D>
 void Solver<D>::update_contact() {
   // The particles have not moved since the rates were computed (the cell order still holds): take the
   // old contact accelerations out and add those of the nodes' new positions.

@@ -88,6 +88,7 @@ struct SphCase {
   HydrostaticAnalysis hydrostatic;
   SurgeFrontAnalysis surge_front;
   ContactSettings contact;  ///< particle-node contact (coupled runs)
+  bool coupled = false;     ///< the case has a `structure:` section: run under the coupler
 
   Real h() const { return h_over_dp * dp; }
   Real gravity_magnitude() const;

@@ -97,6 +97,9 @@ class Solver {
   void set_interface_nodes(InterfaceNodes<D>* nodes) { nodes_ = nodes; }
   /// Computes the contact forces of the current state again (after the nodes moved, before a step).
   void update_contact();
+  /// Work [J] that the contact forces of the current state will do on the particles over a step of dt:
+  /// sum_i f_i . (dt v_i + dt^2/2 a_i), the displacement the next step gives each particle.
+  double contact_work(Real dt) const;
 
  private:
   void sort_by_cell();

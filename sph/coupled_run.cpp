@@ -1,0 +1,188 @@
+#include "coupled_run.hpp"
+
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "wavestrike/common/case_file.hpp"
+#include "wavestrike/common/field_output.hpp"
+#include "wavestrike/common/logging.hpp"
+#include "wavestrike/common/run_output.hpp"
+#include "wavestrike/common/sim_clock.hpp"
+#include "wavestrike/coupling/participant.hpp"
+#include "wavestrike/sph/restart_io.hpp"
+#include "wavestrike/sph/solver.hpp"
+
+namespace wavestrike::sph {
+
+namespace {
+
+using coupling::Participant;
+using coupling::Phase;
+
+template <int D>
+common::FieldFrame frame_of(const Solver<D>& s) {
+  const auto& p = s.particles();
+  common::FieldFrame f;
+  f.time = s.clock().time();
+  f.dim = D;
+  const std::size_t n = p.size();
+  f.points.resize(n * D);
+  common::Field vel{"velocity", D, std::vector<double>(n * D)};
+  common::Field kind{"kind", 1, std::vector<double>(n)};
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < D; ++d) {
+      f.points[D * i + d] = p.x[i][d];
+      vel.values[D * i + d] = p.v[i][d];
+    }
+    kind.values[i] = p.kind[i];
+  }
+  f.point_fields = {vel, {"pressure", 1, p.p}, {"density", 1, p.rho}, kind};
+  return f;
+}
+
+template <int D>
+int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
+  const auto& setup = part.setup();
+  if (setup.dim != D) part.abort(c.file + ": the case is " + std::to_string(D) + "D but the structure is " +
+                                 std::to_string(setup.dim) + "D");
+  const bool root = part.rank() == 0;  // the SPH program is shared-memory parallel: rank 0 holds the fluid
+  std::optional<Solver<D>> solver;
+  try {
+    if (root) {
+      if (opt.threads > 0) omp_set_num_threads(opt.threads);
+      if (opt.restart)
+        solver.emplace(read_restart<D>(c, *opt.restart));
+      else
+        solver.emplace(c, build_particles<D>(c));
+      common::make_output_dir(opt.out_dir);
+    }
+  } catch (const std::exception& e) {
+    part.abort(std::string("SPH set-up failed: ") + e.what());
+  }
+
+  const std::size_t nn = part.node_count();
+  InterfaceNodes<D> nodes;
+  nodes.x.assign(nn, Vec<D>::Zero());
+  nodes.v.assign(nn, Vec<D>::Zero());
+  nodes.volume = setup.node_volumes;
+  if (root) solver->set_interface_nodes(&nodes);
+
+  std::optional<common::HistoryWriter> history;
+  std::optional<common::FieldSeriesWriter> fields;
+  if (root) {
+    history.emplace(opt.out_dir + "/history.csv",
+                    std::vector<common::HistoryWriter::Column>{{"t", "s"}, {"phase", "0 relaxation, 1 transient"},
+                                                               {"kinetic_energy", D == 2 ? "J/m" : "J"},
+                                                               {"contact_force_x", D == 2 ? "N/m" : "N"},
+                                                               {"contact_force_y", D == 2 ? "N/m" : "N"},
+                                                               {"contact_force_z", D == 2 ? "N/m" : "N"},
+                                                               {"contact_work_fluid", D == 2 ? "J/m" : "J"}});
+    fields.emplace(opt.out_dir, "particles");
+    fields->write(frame_of(*solver));
+  }
+
+  const double wall_start = common::wall_seconds();
+  Phase phase = setup.relaxation_ticks > 0 && !opt.restart ? Phase::relaxation : Phase::transient;
+  if (root && phase == Phase::relaxation) solver->set_damping(c.relaxation.damping);
+  double work_previous = 0, work_total = 0;
+  long long windows = 0;
+  double particle_steps = 0;
+  std::vector<double> forces(nn * D, 0.0);
+  while (auto st = part.receive_interface()) {
+    if (st->phase != phase) {  // relaxation ended: the fluid starts the transient at rest, at t = 0
+      phase = st->phase;
+      if (root) solver->reset_after_relaxation();
+    }
+    std::fill(forces.begin(), forces.end(), 0.0);
+    double dt_sph = 1e30;
+    if (root) {
+      if (st->t_ticks != solver->clock().ticks())
+        part.abort("window " + std::to_string(st->window) + ": the coupler's time " + std::to_string(st->t_ticks) +
+                   " ticks differs from the SPH time " + std::to_string(solver->clock().ticks()) + " ticks");
+      for (std::size_t j = 0; j < nn; ++j)
+        for (int d = 0; d < D; ++d) {
+          nodes.x[j][d] = st->positions[j * D + d];
+          nodes.v[j][d] = st->velocities[j * D + d];
+        }
+      try {
+        solver->update_contact();
+      } catch (const SphFailure& f) {
+        part.abort(fmt::format("t = {:.6g} s: {} (particle {} at {})", f.t, f.what(), f.particle, f.where));
+      }
+      for (std::size_t j = 0; j < nn; ++j)
+        for (int d = 0; d < D; ++d) forces[j * D + d] = nodes.force[j][d];
+      dt_sph = solver->stable_time_step();
+    }
+    const coupling::Window w = part.send_forces(forces, dt_sph, work_previous);
+    if (!root) {
+      work_previous = 0;
+      continue;
+    }
+    work_previous = solver->contact_work(w.dt());
+    work_total += work_previous;
+    try {
+      solver->step(w.dt_ticks);
+    } catch (const SphFailure& f) {
+      write_restart<D>(*solver, opt.out_dir + "/failed_state.h5", "failed");
+      part.abort(fmt::format("t = {:.6g} s: {} (particle {} at {})", f.t, f.what(), f.particle, f.where));
+    }
+    ++windows;
+    particle_steps += solver->particles().size();
+    Vec<D> total = Vec<D>::Zero();
+    for (const auto& f : nodes.force) total += f;
+    history->row({solver->clock().time(), phase == Phase::relaxation ? 0.0 : 1.0, solver->kinetic_energy(), total[0],
+                  total[1], D == 3 ? total[D - 1] : 0.0, work_total});
+    if (w.write_output) fields->write(frame_of(*solver));
+    if (w.write_restart) {
+      write_restart<D>(*solver, opt.out_dir + "/relaxed.h5", "relaxed");
+      write_restart<D>(*solver, opt.out_dir + "/restart.h5", "relaxed");
+    }
+    if (w.ends_run) write_restart<D>(*solver, opt.out_dir + "/restart.h5", "transient");
+  }
+  if (root) {
+    const double wall = common::wall_seconds() - wall_start;
+    nlohmann::json s;
+    s["case"] = c.name;
+    s["program"] = "wavestrike-sph";
+    s["status"] = "ok";
+    s["coupled"] = true;
+    s["dimension"] = D;
+    s["threads"] = omp_get_max_threads();
+    s["particles"] = solver->particles().size();
+    s["fluid_particles"] = solver->fluid_count();
+    s["interface_nodes"] = nn;
+    s["windows"] = windows;
+    s["steps"] = windows;
+    s["wall_s"] = wall;
+    s["particle_steps_per_s"] = wall > 0 ? particle_steps / wall : 0.0;
+    s["wait_s"] = part.wait_seconds();
+    s["compute_s"] = part.compute_seconds();
+    s["contact_work_fluid"] = work_total;
+    s["metrics"] = nlohmann::json::object();
+    common::write_text_atomic(opt.out_dir + "/summary.json", s.dump(2) + "\n");
+  }
+  part.finalize(work_previous);
+  return 0;
+}
+
+}  // namespace
+
+int run_coupled(const std::string& case_file, RunOptions options, int& argc, char**& argv) {
+  // Join the job first (the handshake is collective), then read the case: an error aborts the job.
+  Participant part(coupling::Role::sph, case_file, argc, argv);
+  SphCase c;
+  try {
+    c = load_sph_case(case_file);
+  } catch (const common::CaseError& e) {
+    part.abort(e.what());
+  }
+  part.initialize();
+  return c.dim == 2 ? run_windows<2>(part, c, options) : run_windows<3>(part, c, options);
+}
+
+}  // namespace wavestrike::sph
