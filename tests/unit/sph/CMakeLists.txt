@@ -1,0 +1,11 @@
+# Unit tests of the SPH library (wavestrike::sph).
+add_executable(test_sph_unit
+  test_kernels.cpp
+  test_cell_list.cpp
+  test_equation_of_state.cpp
+  test_solver_conservation.cpp)
+target_link_libraries(test_sph_unit PRIVATE wavestrike::sph wavestrike::common GTest::gtest_main
+  wavestrike::build_flags)
+gtest_discover_tests(test_sph_unit
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES LABELS unit)
