@@ -185,6 +185,29 @@ TEST_F(Determinism, RestartOfTheWrongDimensionIsRejected) {
   EXPECT_THROW(read_restart<3>(parse(kDamBreak3D), dir + "/r2.h5"), std::runtime_error);
 }
 
+// BUG (sph/src/restart_io.cpp, read_restart()): restart_io.hpp promises to throw "when it does not fit the
+// case (dimension, particle count)", but only the dimension (and the wall-motion indices) are checked. A
+// restart file of another case of the same dimension (here: a different particle spacing, so a different
+// particle count) is loaded silently and the run continues with the wrong particles, masses and spacing.
+// Fix: after reading `n`, compare it with the particle count the case builds and with the case name, e.g.
+//   if (r.text("case") != c.name) throw std::runtime_error(path + ": restart file is of case '" + ... + "'");
+//   const std::size_t expected = build_particles<D>(c).size();
+//   if (n != expected) throw std::runtime_error(path + ": restart file has " + std::to_string(n) +
+//                                               " particles but the case builds " + std::to_string(expected));
+// (run_case() already turns a std::runtime_error from read_restart into exit code 2 before writing anything.)
+TEST_F(Determinism, RestartOfAnotherCaseIsRejected) {
+  GTEST_SKIP() << "known bug: read_restart does not check the particle count or the case, see comment";
+  const std::string dir = test_dir("restart_other_case");
+  const SphCase a = parse(kDamBreak2D);
+  Solver<2> s(a, build_particles<2>(a));
+  write_restart<2>(s, dir + "/r.h5", "transient");
+  std::string other = kDamBreak2D;
+  other.replace(other.find("particle_spacing: 0.0025"), 24, "particle_spacing: 0.004");
+  const SphCase b = parse(other.c_str());
+  ASSERT_NE(build_particles<2>(b).size(), s.particles().size());
+  EXPECT_THROW(read_restart<2>(b, dir + "/r.h5"), std::runtime_error);
+}
+
 // ---- end to end, through the program ----
 
 std::string exe() {
@@ -258,6 +281,26 @@ TEST(ProgramEndToEnd, MaxStepsAndRestartThroughTheProgram) {
   // The same run on 1 thread ends in the same state as on 2.
   ASSERT_EQ(run("'" + case_file + "' --no-plots --threads 1 --out '" + dir + "/U1'", dir + "/U1.log"), 0);
   expect_same_restart(dir + "/U/restart.h5", dir + "/U1/restart.h5");
+}
+
+}  // namespace
+
+namespace {
+
+// BUG (sph/src/run.cpp:171, summary["numerics"]): summary.json reports
+//   "time_integration": "kick-drift-kick velocity Verlet"
+// but the solver integrates with the two-step Verlet scheme of DualSPHysics (solver.hpp explains that
+// kick-drift-kick is unstable here and was replaced). The machine-readable record of the run is wrong.
+// Fix: `{"time_integration", "two-step Verlet (Crespo et al. 2015), Euler step every 40 steps"}`.
+TEST(ProgramEndToEnd, SummaryNamesTheTimeIntegrationUsed) {
+  GTEST_SKIP() << "known bug: summary.json names kick-drift-kick, the solver uses two-step Verlet, see comment";
+  const std::string dir = test_dir("program_summary");
+  const std::string case_file = dir + "/case.yaml";
+  { std::ofstream(case_file) << kDamBreak2D; }
+  ASSERT_EQ(run("'" + case_file + "' --no-plots --max-steps 1 --out '" + dir + "/S'", dir + "/S.log"), 0);
+  const auto s = read_json(dir + "/S/summary.json");
+  const std::string ti = s["numerics"]["time_integration"];
+  EXPECT_NE(ti.find("two-step Verlet"), std::string::npos) << ti;
 }
 
 }  // namespace
