@@ -222,6 +222,19 @@ TEST(BadInput, OutIsRequiredWithoutCheck) {
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
 }
 
+TEST(BadInput, FluidOutsideTheGivenDomain) {
+  const std::string dir = work_dir("outside_domain");
+  const std::string file = dir + "/case.yaml";
+  std::string text = kBase;
+  text.replace(text.find("geometry:\n"), 10, "geometry:\n  domain: {min: [-0.02, -0.02], max: [0.03, 0.2]}\n");
+  { std::ofstream(file) << text; }
+  const Result r = run("'" + file + "' --no-plots --out '" + dir + "/out'", dir);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("geometry.domain"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
 TEST(GoodInput, CheckPrintsOkAndCreatesNoFolder) {
   const std::string dir = work_dir("check_ok");
   const std::string file = dir + "/case.yaml";

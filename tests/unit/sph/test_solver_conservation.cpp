@@ -168,6 +168,27 @@ void run_with_walls(const char* text) {
 TEST(SolverConservation, FluidMassExactWithGravityAndWalls2D) { run_with_walls<2>(kTank2D); }
 TEST(SolverConservation, FluidMassExactWithGravityAndWalls3D) { run_with_walls<3>(kTank3D); }
 
+// Diagnostics against brute force over all pairs: mean neighbour count (within 2h, self excluded, fluid
+// particles) and kinetic energy.
+TEST(SolverDiagnostics, MeanNeighboursAndKineticEnergyMatchBruteForce) {
+  const SphCase c = load_case(kTank2D, "cubic_spline");
+  Solver<2> s(c, perturbed<2>(c, 11));
+  const auto& p = s.particles();
+  const double s2 = 4 * c.h() * c.h();
+  long long pairs = 0;
+  std::size_t nf = 0;
+  double ek = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fluid(i)) continue;
+    ++nf;
+    ek += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+    for (std::size_t j = 0; j < p.size(); ++j) pairs += (i != j && (p.x[i] - p.x[j]).squaredNorm() < s2);
+  }
+  EXPECT_EQ(s.mean_neighbours(), static_cast<double>(pairs) / static_cast<double>(nf));
+  EXPECT_NEAR(s.kinetic_energy(), ek, 1e-12 * ek);
+  EXPECT_EQ(s.fluid_count(), nf);
+}
+
 // Initial state: fluid mass = rho_hydrostatic(depth) dp^D per particle, so the total is the integral of
 // the Tait hydrostatic density over the column (FORMULAS.md 1), summed independently here.
 TEST(SolverConservation, InitialHydrostaticMass2D) {
