@@ -2,6 +2,7 @@
 #  test_sph_determinism: thread-count independence and bitwise restart, in the library and through the program.
 #  test_sph_bad_input:   malformed case files and command lines run through the real program (label unit).
 # The program is passed as WAVESTRIKE_SPH_EXE (environment of the test; the build-time path is the fallback).
+# OMP_WAIT_POLICY=PASSIVE: OpenMP threads sleep at barriers instead of spinning (the machine is shared).
 set(_sph_exe "$<TARGET_FILE:wavestrike-sph>")
 
 add_executable(test_sph_determinism test_determinism.cpp)
@@ -11,7 +12,8 @@ target_compile_definitions(test_sph_determinism PRIVATE WAVESTRIKE_SPH_EXE_DEFAU
   WAVESTRIKE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out_determinism")
 add_dependencies(test_sph_determinism wavestrike-sph)
 gtest_discover_tests(test_sph_determinism WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-  PROPERTIES LABELS regression ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}")
+  PROPERTIES LABELS regression ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}"
+    ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")
 
 add_executable(test_sph_bad_input test_bad_input.cpp)
 target_link_libraries(test_sph_bad_input PRIVATE GTest::gtest_main wavestrike::build_flags)
@@ -20,4 +22,5 @@ target_compile_definitions(test_sph_bad_input PRIVATE WAVESTRIKE_SPH_EXE_DEFAULT
   WAVESTRIKE_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
 add_dependencies(test_sph_bad_input wavestrike-sph)
 gtest_discover_tests(test_sph_bad_input WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-  PROPERTIES LABELS unit ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}")
+  PROPERTIES LABELS unit ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}"
+    ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")

@@ -8,4 +8,4 @@ target_link_libraries(test_sph_unit PRIVATE wavestrike::sph wavestrike::common G
   wavestrike::build_flags)
 gtest_discover_tests(test_sph_unit
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-  PROPERTIES LABELS unit)
+  PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

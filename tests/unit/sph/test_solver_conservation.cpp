@@ -2,6 +2,7 @@
 // equation (sum_i m_i a_i = 0 without gravity and walls), conservation of momentum through the time
 // integration, and of fluid mass (fluid particle masses are constant: exact, bitwise).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <random>
@@ -69,6 +70,7 @@ geometry:
 )";
 
 SphCase load_case(std::string text, const std::string& kernel) {
+  omp_set_num_threads(1);  // conservation does not depend on threads (test_determinism checks that); 1 is faster on a shared machine
   text.replace(text.find("KERNEL"), 6, kernel);
   return parse_sph_case(CaseNode::load_string(text, "inline_case.yaml"));
 }
