@@ -76,6 +76,9 @@ Solver<D> read_restart(const SphCase& c, const std::string& path) {
                              " m but the case has " + std::to_string(c.dp) + " m");
   ParticleSet<D> p;
   const std::size_t n = r.real_array("rho").size();
+  if (const std::size_t expected = build_particles<D>(c).size(); n != expected)
+    throw std::runtime_error(path + ": restart file holds " + std::to_string(n) + " particles but the case builds " +
+                             std::to_string(expected));
   p.resize(n);
   unflatten<D>(r.real_array("x"), p.x, "x", path);
   unflatten<D>(r.real_array("v"), p.v, "v", path);

@@ -275,7 +275,7 @@ std::string CaseNode::resolve_path(const std::string& relative) const {
 
 unsigned long long hash_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  unsigned long long h = 1469598103934665603ull;
+  unsigned long long h = 14695981039346656037ull;  // FNV-1a 64-bit offset basis
   char c;
   while (in.get(c)) {
     h ^= static_cast<unsigned char>(c);

@@ -196,7 +196,6 @@ TEST_F(Determinism, RestartOfTheWrongDimensionIsRejected) {
 //                                               " particles but the case builds " + std::to_string(expected));
 // (run_case() already turns a std::runtime_error from read_restart into exit code 2 before writing anything.)
 TEST_F(Determinism, RestartOfAnotherCaseIsRejected) {
-  GTEST_SKIP() << "known bug: read_restart does not check the particle count or the case, see comment";
   const std::string dir = test_dir("restart_other_case");
   const SphCase a = parse(kDamBreak2D);
   Solver<2> s(a, build_particles<2>(a));
@@ -293,7 +292,6 @@ namespace {
 // kick-drift-kick is unstable here and was replaced). The machine-readable record of the run is wrong.
 // Fix: `{"time_integration", "two-step Verlet (Crespo et al. 2015), Euler step every 40 steps"}`.
 TEST(ProgramEndToEnd, SummaryNamesTheTimeIntegrationUsed) {
-  GTEST_SKIP() << "known bug: summary.json names kick-drift-kick, the solver uses two-step Verlet, see comment";
   const std::string dir = test_dir("program_summary");
   const std::string case_file = dir + "/case.yaml";
   { std::ofstream(case_file) << kDamBreak2D; }

@@ -165,7 +165,6 @@ TEST(CaseFile, HashFileDependsOnEveryByte) {
 // Fix: `unsigned long long h = 14695981039346656037ull;`. Reference: published FNV-1a 64 test vectors
 // ("" -> 0xcbf29ce484222325, "a" -> 0xaf63dc4c8601ec8c).
 TEST(CaseFile, HashFileIsFnv1a) {
-  GTEST_SKIP() << "known bug: hash_file uses a truncated FNV offset basis, see comment";
   EXPECT_EQ(wavestrike::common::hash_file(write_file("hash_empty.txt", "")), 0xcbf29ce484222325ull);
   EXPECT_EQ(wavestrike::common::hash_file(write_file("hash_1.txt", "a")), 0xaf63dc4c8601ec8cull);
 }

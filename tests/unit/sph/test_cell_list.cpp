@@ -30,25 +30,33 @@ PairSet brute_force(const std::vector<Vec<D>>& x, double support) {
 }
 
 // Pairs (original index i, original index j) found through the cell list on the sorted set.
+// Particles of both blocks (fluid 0, wall 1); each particle looks in the ranges of both blocks.
 template <int D>
 PairSet cell_pairs(const CellList<D>& cells, const std::vector<Vec<D>>& sorted,
                    const std::vector<std::uint32_t>& order, double support) {
   PairSet out;
   const double s2 = support * support;
-  const auto& start = cells.cell_start();
   std::size_t visited = 0;
-  for (const std::uint32_t c : cells.occupied_cells()) {
-    const auto ranges = cells.neighbour_ranges(c);
-    for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
-      ++visited;
-      EXPECT_EQ(cells.cell_of(sorted[i]), c);
-      for (const auto& [b, e] : ranges)
-        for (std::uint32_t j = b; j < e; ++j)
-          if (j != i && (sorted[i] - sorted[j]).squaredNorm() < s2) out.insert({order[i], order[j]});
+  for (int block = 0; block < CellList<D>::kBlocks; ++block)
+    for (const std::uint32_t c : cells.occupied_cells(block)) {
+      for (std::uint32_t i = cells.begin(block, c); i < cells.end(block, c); ++i) {
+        ++visited;
+        EXPECT_EQ(cells.cell_of(sorted[i]), c);
+        for (int other = 0; other < CellList<D>::kBlocks; ++other)
+          for (const auto& [b, e] : cells.neighbour_ranges(other, c))
+            for (std::uint32_t j = b; j < e; ++j)
+              if (j != i && (sorted[i] - sorted[j]).squaredNorm() < s2) out.insert({order[i], order[j]});
+      }
     }
-  }
   EXPECT_EQ(visited, sorted.size());
   return out;
+}
+
+// Block of each point: every third one is a wall particle (block 1), so both blocks are exercised.
+inline std::vector<std::uint8_t> blocks_for(std::size_t n) {
+  std::vector<std::uint8_t> b(n);
+  for (std::size_t i = 0; i < n; ++i) b[i] = static_cast<std::uint8_t>(i % 3 == 2);
+  return b;
 }
 
 template <int D>
@@ -57,7 +65,8 @@ void check_against_brute_force(const std::vector<Vec<D>>& x, const Vec<D>& lo, c
   cells.setup(lo, hi, 2 * h);
   for (const auto& p : x) ASSERT_TRUE(cells.inside(p));
   std::vector<std::uint32_t> order;
-  cells.build(x, order);
+  const auto blocks = blocks_for(x.size());
+  cells.build(x, blocks, order);
   ASSERT_EQ(order.size(), x.size());
   // order is a permutation
   std::vector<std::uint32_t> sorted_idx(order);
@@ -65,11 +74,12 @@ void check_against_brute_force(const std::vector<Vec<D>>& x, const Vec<D>& lo, c
   for (std::uint32_t k = 0; k < sorted_idx.size(); ++k) ASSERT_EQ(sorted_idx[k], k);
   std::vector<Vec<D>> sorted(x.size());
   for (std::size_t k = 0; k < x.size(); ++k) sorted[k] = x[order[k]];
-  // Stable: non-decreasing cells; within a cell, increasing original index.
+  // Stable: non-decreasing (block, cell); within a cell, increasing original index.
   for (std::size_t k = 1; k < sorted.size(); ++k) {
-    const auto c0 = cells.cell_of(sorted[k - 1]), c1 = cells.cell_of(sorted[k]);
-    ASSERT_LE(c0, c1);
-    if (c0 == c1) {
+    const auto key0 = std::pair(blocks[order[k - 1]], cells.cell_of(sorted[k - 1]));
+    const auto key1 = std::pair(blocks[order[k]], cells.cell_of(sorted[k]));
+    ASSERT_LE(key0, key1);
+    if (key0 == key1) {
       ASSERT_LT(order[k - 1], order[k]);
     }
   }
@@ -81,7 +91,7 @@ void check_against_brute_force(const std::vector<Vec<D>>& x, const Vec<D>& lo, c
   CellList<D> again;
   again.setup(lo, hi, 2 * h);
   std::vector<std::uint32_t> order2;
-  again.build(x, order2);
+  again.build(x, blocks, order2);
   EXPECT_EQ(order, order2);
 }
 
@@ -190,7 +200,7 @@ TEST(CellList, SortIsStableWithinACell) {
   cells.setup(Vec<2>(0, 0), Vec<2>(1, 1), 0.25);
   std::vector<Vec<2>> x{{0.9, 0.9}, {0.1, 0.1}, {0.91, 0.9}, {0.12, 0.1}, {0.11, 0.13}, {0.92, 0.93}};
   std::vector<std::uint32_t> order;
-  cells.build(x, order);
+  cells.build(x, std::vector<std::uint8_t>(x.size(), 0), order);
   EXPECT_EQ(order, (std::vector<std::uint32_t>{1, 3, 4, 0, 2, 5}));
 }
 
@@ -239,7 +249,6 @@ void check_interior_cells(const Vec<D>& lo, const Vec<D>& hi, double size) {
 // Fix (either): in cell_of(), clamp each index: `std::min<std::uint32_t>(i, n_[d] - 2)`; or make inside()
 // use the same arithmetic: `static_cast<int>((x[d] - lo_[d]) * inv_size_) < n_[d] - 2`.
 TEST(CellList, PointsJustBelowTheTopLandInInteriorCells) {
-  GTEST_SKIP() << "known bug: a point just below the top of the grid falls in a padding cell, see comment";
   check_interior_cells<2>(Vec<2>(-0.02, -0.02), Vec<2>(0.32, 0.2), 0.0026);  // y: the last dimension
   // Sizes and boxes whose extents are not exact multiples of the cell, as in the cases (dp = a/40...).
   for (double size : {2 * 1.3 * 0.00142875, 0.026, 0.1 / 3.0, 0.052}) {

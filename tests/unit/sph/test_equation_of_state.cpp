@@ -43,7 +43,6 @@ TEST(TaitEquationOfState, ReferenceStateAndCoefficients) {
 // EOS is not pressure free; for rho0 = 998, c0 = 30: p = -9.97e-11 Pa). Fix: `const Real x = rho / rho0_;`
 // (a division is correctly rounded, so rho0 / rho0 == 1 exactly). Skipped until fixed.
 TEST(TaitEquationOfState, ReferencePressureIsExactlyZero) {
-  GTEST_SKIP() << "known bug: pressure(rho0) != 0 for rho0 = 998 (rho * (1/rho0) rounding), see comment";
   for (double rho0 : {1000.0, 998.0, 1025.0, 999.97, 1.2})
     for (double gamma : {7.0, 1.4}) {
       const TaitEquationOfState eos(rho0, 30.0, gamma);

@@ -21,11 +21,11 @@ class TaitEquationOfState {
 
   Real pressure(Real rho) const {
     if (gamma_ == 7.0) {  // (rho/rho0)^7 by multiplication: pow() is the cost of a whole pair loop
-      const Real x = rho * inv_rho0_;
+      const Real x = rho / rho0_;  // a division, so that p(rho0) is exactly 0
       const Real x2 = x * x;
       return b_ * (x2 * x2 * x2 * x - 1.0);
     }
-    return b_ * (std::pow(rho * inv_rho0_, gamma_) - 1.0);
+    return b_ * (std::pow(rho / rho0_, gamma_) - 1.0);
   }
   Real density(Real p) const { return rho0_ * std::pow(p / b_ + 1.0, 1.0 / gamma_); }
   /// Local speed of sound c = c0 (rho/rho0)^((gamma-1)/2).
