@@ -160,7 +160,7 @@ SphCase load_sph_case(const std::string& path) { return parse_sph_case(CaseNode:
 
 SphCase parse_sph_case(const CaseNode& root) {
   std::vector<std::string> top{"name",  "dimension", "time",   "fluid",  "numerics",
-                               "geometry", "motions", "relaxation", "checks", "analysis"};
+                               "geometry", "motions", "relaxation", "checks", "analysis", "contact"};
   for (const auto& k : foreign_top_level_keys()) top.push_back(k);
   root.allow_keys(top);
 
