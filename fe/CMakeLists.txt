@@ -1,1 +1,19 @@
-# fe: see README
+# fe/: the explicit finite element library (wavestrike::fe) and the wavestrike-fe program.
+add_library(wavestrike_fe
+  src/io/case_loader.cpp
+  src/io/probes.cpp
+  src/io/program.cpp
+  src/materials/j2.cpp
+  src/elements/truss.cpp
+  src/elements/beam2d.cpp
+  src/rigid/rigid_body.cpp
+  src/model_builder.cpp
+  src/solver.cpp)
+add_library(wavestrike::fe ALIAS wavestrike_fe)
+target_include_directories(wavestrike_fe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(wavestrike_fe
+  PUBLIC wavestrike::common Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE CLI11::CLI11 wavestrike::build_flags)
+
+add_executable(wavestrike-fe main.cpp)
+target_link_libraries(wavestrike-fe PRIVATE wavestrike::fe wavestrike::build_flags)

@@ -1,0 +1,172 @@
+#pragma once
+// The FE case file parsed into typed structs (CONVENTIONS.md: "Case files are parsed once into typed
+// structs"). Every number is validated by load_case(); the solver never sees YAML. All values SI, angles
+// converted to radians on load. Points are stored with 3 components; 2D cases leave z = 0.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace wavestrike::fe {
+
+using Point3 = std::array<double, 3>;
+
+/// A piecewise-linear time curve f(t), constant beyond its ends.
+struct CurveSpec {
+  std::string name;
+  std::vector<double> t, value;
+  double at(double time) const;
+};
+
+/// Isotropic hardening: sigma_bar(eps_p) = yield_stress + H eps_p (linear), or a piecewise-linear table
+/// of (effective plastic strain, flow stress) continued with its last slope.
+struct MaterialSpec {
+  std::string name;
+  enum class Kind { elastic, j2 } kind = Kind::elastic;
+  double density = 0, youngs_modulus = 0, poisson_ratio = 0;
+  double yield_stress = 0, hardening_modulus = 0;
+  std::vector<double> curve_plastic_strain, curve_stress;  ///< empty: linear hardening
+};
+
+/// A reference to nodes: by coordinates (`at`, the node within tolerance), by part, or by a box.
+struct NodeSelector {
+  enum class Kind { at, part, box } kind = Kind::at;
+  Point3 at{}, box_min{}, box_max{};
+  std::string part;
+  std::string file;  ///< where it was given, for messages
+  int line = 0;
+};
+
+struct LineMesh {
+  Point3 from{}, to{};
+  int elements = 1;
+  std::optional<double> length;  ///< unstretched length (cables); default: the distance
+};
+
+struct ConstraintSpec {
+  std::vector<std::string> dofs;  ///< "x","y","z","rx","ry","rz"
+  bool relaxation_only = false;
+};
+
+struct RigidShapeSpec {
+  enum class Kind { polygon, circle, box, cylinder } kind = Kind::polygon;
+  std::vector<Point3> points;  ///< polygon vertices (2D), counter-clockwise
+  Point3 centre{};
+  double radius = 0, node_spacing = 0;
+  Point3 size{};  ///< box edge lengths
+  double length = 0;  ///< cylinder length along its axis (z)
+};
+
+struct PartSpec {
+  std::string name;
+  enum class Kind { rigid, cable, beam } kind = Kind::rigid;
+  bool contact = false;
+  std::string material;
+  // cable / beam
+  LineMesh line;
+  double area = 0;  ///< cable cross-section area
+  bool tension_only = true;
+  double thickness = 0, width = 1.0;  ///< beam section (2D: width = out-of-plane depth)
+  int integration_points = 5;          ///< through the thickness
+  bool plane_strain = false;           ///< beam: E/(1 - nu^2) (elastic only)
+  // rigid
+  RigidShapeSpec shape;
+  double mass = 0;
+  std::optional<std::vector<double>> inertia;  ///< 2D: [Izz]; 3D: [Ixx, Iyy, Izz] or 6 (xx yy zz xy yz zx)
+  std::optional<Point3> centre_of_gravity;
+  Point3 velocity{}, angular_velocity{};  ///< initial; angular in rad/s (case: deg/s)
+  std::vector<ConstraintSpec> constraints;
+  std::optional<Point3> prescribed_velocity;
+  std::string prescribed_curve;
+  std::string where;
+};
+
+struct BoundarySpec {
+  NodeSelector nodes;
+  std::vector<std::string> fix;
+  std::optional<Point3> velocity;  ///< prescribed velocity of those dofs
+  std::string curve;
+};
+
+struct LoadSpec {
+  NodeSelector nodes;
+  Point3 force{};
+  Point3 moment{};
+  std::string curve;  ///< empty: constant
+};
+
+struct LumpedMassSpec {
+  NodeSelector nodes;
+  double mass = 0;
+};
+
+struct SpringSpec {
+  NodeSelector a;
+  std::optional<NodeSelector> b;  ///< absent: to the ground at a's initial position
+  double stiffness = 0, damping = 0;
+};
+
+/// A probe sampled at every output into history.csv.
+struct ProbeSpec {
+  std::string name;
+  enum class Kind { node, body, energy } kind = Kind::node;
+  NodeSelector node;
+  std::string body;
+  /// node: displacement|velocity|position|reaction|rotation; body: position|velocity|angle|angular_velocity|
+  /// angular_momentum; energy: kinetic|internal|external_work|total
+  std::string quantity;
+  std::string component;  ///< x|y|z|magnitude
+};
+
+/// A metric written to summary.json, computed from a probe.
+struct MetricSpec {
+  std::string name, probe;
+  /// relaxed (value at the end of relaxation) | final | max | min | mean | amplitude | frequency |
+  /// max_relative_drift (max |p(t) - p(0)| / |p(0)|)
+  std::string kind;
+  std::optional<double> reference, tolerance, relative_tolerance;
+  double window_start = 0;  ///< transient-time window for amplitude/frequency/min/max/mean
+  std::optional<double> window_end;
+  std::string unit, note;
+};
+
+struct RelaxationSpec {
+  bool enabled = false;
+  double damping = 0;             ///< mass-proportional damping coefficient c [1/s]
+  double tolerance = 1e-8;        ///< converged when KE <= tolerance * peak KE ...
+  int hold_steps = 20;            ///< ... for this many consecutive steps
+  double min_time = 0, max_time = 0;
+};
+
+struct CaseSpec {
+  std::string file, name, description;
+  int dimension = 2;
+  double end_time = 0, output_interval = 0, safety_factor = 0.9;
+  std::optional<double> max_step;  ///< upper bound on the step [s]
+  double min_step_ratio = 1e-3;    ///< fail when dt < ratio * initial dt
+  bool write_fields = true;
+  double field_interval = 0;  ///< field frames every this many seconds (0: every output)
+  Point3 gravity{};
+  RelaxationSpec relaxation;
+  std::vector<CurveSpec> curves;
+  std::vector<MaterialSpec> materials;
+  std::vector<PartSpec> parts;
+  std::vector<BoundarySpec> boundaries;
+  std::vector<LoadSpec> loads;
+  std::vector<LumpedMassSpec> lumped_masses;
+  std::vector<SpringSpec> springs;
+  std::vector<ProbeSpec> probes;
+  std::vector<MetricSpec> metrics;
+
+  const CurveSpec* curve(const std::string& n) const;
+  const MaterialSpec* material(const std::string& n) const;
+};
+
+/// Parses and validates a case file; throws common::CaseError (file, line, key, allowed values).
+CaseSpec load_case(const std::string& path);
+/// Same, from text (tests).
+CaseSpec load_case_string(const std::string& text, const std::string& file);
+
+}  // namespace wavestrike::fe

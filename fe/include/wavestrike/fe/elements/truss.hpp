@@ -1,0 +1,38 @@
+#pragma once
+// Truss / cable elements: two nodes, axial force only, N = EA (l - L0) / L0 (engineering strain, the
+// Hooke law of the elastic catenary, Irvine 1981), optionally tension-only (a slack cable carries nothing).
+// Structure of arrays; compute() is a per-element kernel run over all elements with OpenMP and writes
+// per-element results only, so the nodal gather (Model) is in a fixed order and thread-count independent.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "wavestrike/common/real.hpp"
+
+namespace wavestrike::fe {
+
+/// Loops shorter than this run on one thread: a parallel region costs more than it saves, and on a shared,
+/// oversubscribed machine an OpenMP barrier per step can cost a millisecond.
+inline constexpr long kParallelMin = 2048;
+
+template <int D>
+struct TrussSet {
+  // definition
+  std::vector<std::array<int, 2>> nodes;
+  std::vector<Real> rest_length, axial_stiffness /*EA*/, wave_speed, mass;
+  std::vector<std::uint8_t> tension_only;
+  std::vector<int> part;
+  // state
+  std::vector<Real> length, axial_force, strain_energy;
+  // per-element results of the last compute()
+  std::vector<Vec<D>> force_b;  ///< internal force on node b; node a gets the opposite
+  std::vector<Real> stable_dt;
+
+  std::size_t size() const { return nodes.size(); }
+  void add(int a, int b, Real rest, Real ea, Real rho_a, Real density, bool tension, int part_id);
+  /// Internal forces at positions x; accumulates strain energy by the trapezoidal rule.
+  void compute(const std::vector<Vec<D>>& x);
+};
+
+}  // namespace wavestrike::fe

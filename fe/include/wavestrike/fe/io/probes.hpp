@@ -1,0 +1,43 @@
+#pragma once
+// Probes (values sampled at every output into history.csv) and the metrics of summary.json computed from
+// their series: final, relaxed, min/max/mean, amplitude, frequency (zero crossings about the mean),
+// max_relative_drift.
+
+#include <string>
+#include <vector>
+
+#include "wavestrike/common/run_output.hpp"
+#include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/solver.hpp"
+
+namespace wavestrike::fe {
+
+/// A probe bound to the model: resolved node / body once.
+template <int D>
+class Probe {
+ public:
+  Probe(const ProbeSpec& spec, const Solver<D>& solver);
+  const ProbeSpec& spec() const { return spec_; }
+  double sample(const Solver<D>& solver) const;
+  std::string unit() const;
+
+ private:
+  ProbeSpec spec_;
+  int node_ = -1, body_ = -1;
+};
+
+/// A sampled series.
+struct Series {
+  std::vector<double> t, value;
+};
+
+/// (max - min) / 2 over the samples in [t0, t1].
+double series_amplitude(const Series& s, double t0, double t1);
+/// Frequency [Hz] from the zero crossings of value - mean over [t0, t1] (linear interpolation between
+/// samples): (crossings - 1) / (2 (t_last_crossing - t_first_crossing)). NaN with fewer than 3 crossings.
+double series_frequency(const Series& s, double t0, double t1);
+
+/// Computes one metric. `relaxed` is the probe value at the end of relaxation.
+common::Metric compute_metric(const MetricSpec& spec, const Series& series, double relaxed);
+
+}  // namespace wavestrike::fe

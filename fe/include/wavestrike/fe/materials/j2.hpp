@@ -1,0 +1,50 @@
+#pragma once
+// J2 (von Mises) plasticity with isotropic hardening, small-strain radial return (Simo & Hughes 1998,
+// Box 3.2). The flow stress sigma_bar(eps_p) is linear (sigma_y + H eps_p) or a piecewise-linear table
+// continued with its last slope. Because sigma_bar is piecewise linear, the consistency equation is solved
+// exactly segment by segment (no Newton iteration), so proportional paths are exact for any step size.
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "wavestrike/common/real.hpp"
+
+namespace wavestrike::fe {
+
+class Hardening {
+ public:
+  Hardening() = default;
+  /// Linear: sigma_bar = yield + slope * eps_p.
+  Hardening(Real yield, Real slope);
+  /// Piecewise linear through (plastic_strain[i], stress[i]); plastic_strain[0] = 0, slopes >= 0.
+  Hardening(std::vector<Real> plastic_strain, std::vector<Real> stress);
+
+  Real flow_stress(Real eps_p) const;
+  /// Solves a - b x - sigma_bar(eps_p0 + x) = 0 for x >= 0, given a - sigma_bar(eps_p0) > 0, b > 0.
+  Real solve_increment(Real a, Real b, Real eps_p0) const;
+  Real initial_yield() const { return stress_.front(); }
+
+ private:
+  std::vector<Real> strain_{0.0}, stress_{0.0}, slope_{0.0};  ///< segment k starts at strain_[k]
+};
+
+/// Elastic-plastic J2 material constants (or purely elastic: `plastic` false).
+struct J2Material {
+  Real youngs_modulus = 0, poisson_ratio = 0, shear_modulus = 0, bulk_modulus = 0;
+  bool plastic = false;
+  Hardening hardening;
+
+  static J2Material elastic(Real e, Real nu);
+  static J2Material with_hardening(Real e, Real nu, Hardening h);
+
+  /// 3D small-strain return map. eps: total strain tensor; eps_plastic, eps_bar: state at t_n, updated.
+  /// Returns the Cauchy stress. Simo & Hughes Box 3.2 with the exact piecewise-linear consistency solve.
+  Eigen::Matrix3d stress_3d(const Eigen::Matrix3d& eps, Eigen::Matrix3d& eps_plastic, Real& eps_bar) const;
+
+  /// Uniaxial stress (beam fibres): sigma = E (eps - eps_p), |sigma| <= sigma_bar(eps_bar).
+  /// `modulus` is the elastic modulus used (E, or E/(1 - nu^2) for elastic plane-strain beams).
+  Real stress_1d(Real eps, Real& eps_plastic, Real& eps_bar, Real modulus) const;
+};
+
+}  // namespace wavestrike::fe

@@ -1,0 +1,549 @@
+// Case-file loading for wavestrike-fe: YAML -> CaseSpec, every value validated (DESIGN.md, "Units and
+// conventions"). Unknown keys are rejected naming the allowed ones; cross references (materials, curves,
+// parts, bodies, probes) are checked here so that a bad case fails before anything is written.
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "wavestrike/common/case_file.hpp"
+#include "wavestrike/fe/case_spec.hpp"
+
+namespace wavestrike::fe {
+
+using common::Bounds;
+using common::CaseNode;
+
+double CurveSpec::at(double time) const {
+  if (t.empty()) return 1.0;
+  if (time <= t.front()) return value.front();
+  if (time >= t.back()) return value.back();
+  std::size_t i = 1;
+  while (t[i] < time) ++i;
+  const double w = (time - t[i - 1]) / (t[i] - t[i - 1]);
+  return value[i - 1] + w * (value[i] - value[i - 1]);
+}
+
+const CurveSpec* CaseSpec::curve(const std::string& n) const {
+  for (const auto& c : curves)
+    if (c.name == n) return &c;
+  return nullptr;
+}
+const MaterialSpec* CaseSpec::material(const std::string& n) const {
+  for (const auto& m : materials)
+    if (m.name == n) return &m;
+  return nullptr;
+}
+
+namespace {
+
+std::string where(const CaseNode& n) { return n.file() + ":" + std::to_string(n.line()); }
+
+Point3 point(const CaseNode& n, const std::string& key, int dim, Bounds b = Bounds::any()) {
+  const auto v = n.reals(key, static_cast<std::size_t>(dim), b);
+  Point3 p{0, 0, 0};
+  for (int i = 0; i < dim; ++i) p[i] = v[i];
+  return p;
+}
+
+Point3 point_item(const CaseNode& item, int dim) {
+  const auto& y = item.yaml();
+  if (!y.IsSequence() || static_cast<int>(y.size()) != dim)
+    item.fail_here("expected a point of " + std::to_string(dim) + " numbers");
+  Point3 p{0, 0, 0};
+  for (int i = 0; i < dim; ++i) {
+    try {
+      p[i] = y[i].as<double>();
+    } catch (const std::exception&) {
+      item.fail_here("expected a number in the point");
+    }
+    if (!std::isfinite(p[i])) item.fail_here("the point has a non-finite coordinate");
+  }
+  return p;
+}
+
+std::vector<std::string> dof_names(int dim) {
+  return dim == 2 ? std::vector<std::string>{"x", "y", "rz"}
+                  : std::vector<std::string>{"x", "y", "z", "rx", "ry", "rz"};
+}
+
+std::vector<std::string> dof_list(const CaseNode& n, const std::string& key, int dim) {
+  const auto allowed = dof_names(dim);
+  std::vector<std::string> out;
+  for (const auto& item : n.sequence(key)) {
+    if (!item.is_scalar()) item.fail_here("expected a dof name");
+    const std::string s = item.yaml().Scalar();
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == s;
+    if (!ok) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      item.fail_here("unknown dof '" + s + "' (allowed: " + list + ")");
+    }
+    out.push_back(s);
+  }
+  if (out.empty()) n.fail(key, "expected at least one dof");
+  return out;
+}
+
+/// A node selector: one of `at`, `part`, `box` (a mapping with min/max) in node n.
+NodeSelector selector(const CaseNode& n, int dim) {
+  NodeSelector s;
+  s.file = n.file();
+  s.line = n.line();
+  const int count = int(n.has("at")) + int(n.has("part")) + int(n.has("box"));
+  if (count != 1) n.fail_here("give exactly one of 'at' (a point), 'part' (a part name) or 'box' (min/max)");
+  if (n.has("at")) {
+    s.kind = NodeSelector::Kind::at;
+    s.at = point(n, "at", dim);
+  } else if (n.has("part")) {
+    s.kind = NodeSelector::Kind::part;
+    s.part = n.text("part");
+  } else {
+    s.kind = NodeSelector::Kind::box;
+    const auto b = n.map("box");
+    b.allow_keys({"min", "max"});
+    s.box_min = point(b, "min", dim);
+    s.box_max = point(b, "max", dim);
+  }
+  return s;
+}
+
+MaterialSpec material(const CaseNode& n, const std::string& name) {
+  MaterialSpec m;
+  m.name = name;
+  const auto type = n.choice("type", {"elastic", "j2"});
+  if (type == "elastic") {
+    n.allow_keys({"type", "density", "youngs_modulus", "poisson_ratio"});
+  } else {
+    n.allow_keys({"type", "density", "youngs_modulus", "poisson_ratio", "yield_stress", "hardening_modulus",
+                  "curve"});
+    m.kind = MaterialSpec::Kind::j2;
+  }
+  m.density = n.real("density", Bounds::positive());
+  m.youngs_modulus = n.real("youngs_modulus", Bounds::positive());
+  m.poisson_ratio = n.real_or("poisson_ratio", 0.3, {-1.0, 0.5, true, true});
+  if (m.kind == MaterialSpec::Kind::j2) {
+    if (n.has("curve")) {
+      if (n.has("yield_stress") || n.has("hardening_modulus"))
+        n.fail("curve", "give either 'curve' or 'yield_stress' + 'hardening_modulus', not both");
+      const auto c = n.map("curve");
+      c.allow_keys({"plastic_strain", "stress"});
+      m.curve_plastic_strain = c.real_list("plastic_strain", 2, Bounds::non_negative());
+      m.curve_stress = c.real_list("stress", 2, Bounds::positive());
+      if (m.curve_stress.size() != m.curve_plastic_strain.size())
+        c.fail("stress", "needs as many values as 'plastic_strain'");
+      if (m.curve_plastic_strain.front() != 0.0) c.fail("plastic_strain", "must start at 0");
+      for (std::size_t i = 1; i < m.curve_stress.size(); ++i) {
+        if (!(m.curve_plastic_strain[i] > m.curve_plastic_strain[i - 1]))
+          c.fail("plastic_strain", "must increase strictly");
+        if (m.curve_stress[i] < m.curve_stress[i - 1])
+          c.fail("stress", "must not decrease (softening is not supported by the radial return)");
+      }
+      m.yield_stress = m.curve_stress.front();
+    } else {
+      m.yield_stress = n.real("yield_stress", Bounds::positive());
+      m.hardening_modulus = n.real_or("hardening_modulus", 0.0, Bounds::non_negative());
+    }
+  }
+  return m;
+}
+
+LineMesh line_mesh(const CaseNode& n, int dim) {
+  n.allow_keys({"from", "to", "elements", "length"});
+  LineMesh l;
+  l.from = point(n, "from", dim);
+  l.to = point(n, "to", dim);
+  l.elements = static_cast<int>(n.integer("elements", Bounds::closed(1, 1e7)));
+  double d = 0;
+  for (int i = 0; i < 3; ++i) d += (l.to[i] - l.from[i]) * (l.to[i] - l.from[i]);
+  d = std::sqrt(d);
+  if (d <= 0) n.fail("to", "must differ from 'from'");
+  if (n.has("length")) l.length = n.real("length", Bounds::positive());
+  return l;
+}
+
+RigidShapeSpec rigid_shape(const CaseNode& n, int dim) {
+  RigidShapeSpec s;
+  const std::vector<std::string> kinds2{"polygon", "circle"}, kinds3{"box", "cylinder"};
+  const auto& kinds = dim == 2 ? kinds2 : kinds3;
+  int count = 0;
+  for (const auto& k : kinds) count += n.has(k);
+  if (count != 1) {
+    n.allow_keys(kinds);
+    n.fail_here(dim == 2 ? "give one of 'polygon' or 'circle'" : "give one of 'box' or 'cylinder'");
+  }
+  n.allow_keys(kinds);
+  if (n.has("polygon")) {
+    const auto p = n.map("polygon");
+    p.allow_keys({"points", "node_spacing"});
+    s.kind = RigidShapeSpec::Kind::polygon;
+    for (const auto& item : p.sequence("points")) s.points.push_back(point_item(item, 2));
+    if (s.points.size() < 3) p.fail("points", "a polygon needs at least 3 points");
+    double area2 = 0;
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+      const auto& a = s.points[i];
+      const auto& b = s.points[(i + 1) % s.points.size()];
+      area2 += a[0] * b[1] - b[0] * a[1];
+    }
+    if (!(area2 > 0)) p.fail("points", "the points must go counter-clockwise around a non-zero area");
+    s.node_spacing = p.real("node_spacing", Bounds::positive());
+  } else if (n.has("circle")) {
+    const auto c = n.map("circle");
+    c.allow_keys({"centre", "radius", "node_spacing"});
+    s.kind = RigidShapeSpec::Kind::circle;
+    s.centre = point(c, "centre", 2);
+    s.radius = c.real("radius", Bounds::positive());
+    s.node_spacing = c.real("node_spacing", Bounds::positive());
+  } else if (n.has("box")) {
+    const auto b = n.map("box");
+    b.allow_keys({"centre", "size", "node_spacing"});
+    s.kind = RigidShapeSpec::Kind::box;
+    s.centre = point(b, "centre", 3);
+    s.size = point(b, "size", 3, Bounds::positive());
+    s.node_spacing = b.real("node_spacing", Bounds::positive());
+  } else {
+    const auto c = n.map("cylinder");
+    c.allow_keys({"centre", "radius", "length", "node_spacing"});
+    s.kind = RigidShapeSpec::Kind::cylinder;
+    s.centre = point(c, "centre", 3);
+    s.radius = c.real("radius", Bounds::positive());
+    s.length = c.real("length", Bounds::positive());
+    s.node_spacing = c.real("node_spacing", Bounds::positive());
+  }
+  return s;
+}
+
+PartSpec part(const CaseNode& n, int dim) {
+  PartSpec p;
+  p.where = where(n);
+  p.name = n.text("name");
+  const auto type = n.choice("type", {"rigid", "cable", "beam"});
+  if (type == "rigid") {
+    p.kind = PartSpec::Kind::rigid;
+    n.allow_keys({"name", "type", "shape", "mass", "inertia", "centre_of_gravity", "velocity",
+                  "angular_velocity", "constraints", "prescribed_velocity", "contact"});
+    p.shape = rigid_shape(n.map("shape"), dim);
+    p.mass = n.real("mass", Bounds::positive());
+    if (n.has("inertia")) {
+      if (dim == 2) {
+        p.inertia = std::vector<double>{n.real("inertia", Bounds::positive())};
+      } else {
+        const auto v = n.real_list("inertia", 3, Bounds::any());
+        if (v.size() != 3 && v.size() != 6)
+          n.fail("inertia", "expected 3 principal values [Ixx, Iyy, Izz] or 6 [Ixx, Iyy, Izz, Ixy, Iyz, Izx]");
+        for (int i = 0; i < 3; ++i)
+          if (!(v[i] > 0)) n.fail("inertia", "the diagonal moments must be > 0");
+        p.inertia = v;
+      }
+    }
+    if (n.has("centre_of_gravity")) p.centre_of_gravity = point(n, "centre_of_gravity", dim);
+    if (n.has("velocity")) p.velocity = point(n, "velocity", dim);
+    if (n.has("angular_velocity")) {
+      // degrees per second in the case file (DESIGN.md: angles in degrees)
+      const double k = std::numbers::pi / 180.0;
+      if (dim == 2) {
+        p.angular_velocity = {0, 0, k * n.real("angular_velocity")};
+      } else {
+        const auto w = point(n, "angular_velocity", 3);
+        p.angular_velocity = {k * w[0], k * w[1], k * w[2]};
+      }
+    }
+    if (n.has("constraints")) {
+      for (const auto& c : n.sequence("constraints")) {
+        c.allow_keys({"dofs", "phase"});
+        ConstraintSpec cs;
+        cs.dofs = dof_list(c, "dofs", dim);
+        cs.relaxation_only = c.choice_or("phase", "always", {"always", "relaxation"}) == "relaxation";
+        p.constraints.push_back(cs);
+      }
+    }
+    if (n.has("prescribed_velocity")) {
+      const auto pv = n.map("prescribed_velocity");
+      pv.allow_keys({"value", "curve"});
+      p.prescribed_velocity = point(pv, "value", dim);
+      p.prescribed_curve = pv.text_or("curve", "");
+    }
+    p.contact = n.boolean_or("contact", true);
+  } else if (type == "cable") {
+    p.kind = PartSpec::Kind::cable;
+    n.allow_keys({"name", "type", "material", "line", "area", "tension_only"});
+    p.material = n.text("material");
+    p.line = line_mesh(n.map("line"), dim);
+    p.area = n.real("area", Bounds::positive());
+    p.tension_only = n.boolean_or("tension_only", true);
+    p.contact = false;  // DESIGN.md: cable nodes are never sent to the water
+  } else {
+    if (dim != 2) n.fail("type", "beams are 2D elements (allowed in 3D: rigid, cable)");
+    p.kind = PartSpec::Kind::beam;
+    n.allow_keys({"name", "type", "material", "line", "thickness", "width", "integration_points",
+                  "plane_strain", "contact"});
+    p.material = n.text("material");
+    p.line = line_mesh(n.map("line"), dim);
+    if (p.line.length) n.fail("line", "'length' is for cables only");
+    p.thickness = n.real("thickness", Bounds::positive());
+    p.width = n.real_or("width", 1.0, Bounds::positive());
+    p.integration_points = static_cast<int>(n.integer_or("integration_points", 5, Bounds::closed(1, 9)));
+    p.plane_strain = n.boolean_or("plane_strain", false);
+    p.contact = n.boolean_or("contact", false);
+  }
+  return p;
+}
+
+ProbeSpec probe(const CaseNode& n, int dim) {
+  ProbeSpec p;
+  p.name = n.text("name");
+  const int count = int(n.has("node")) + int(n.has("body")) + int(n.has("energy"));
+  if (count != 1) n.fail_here("give exactly one of 'node' (a selector with 'at'), 'body' or 'energy'");
+  std::vector<std::string> comps = dim == 2 ? std::vector<std::string>{"x", "y", "magnitude"}
+                                            : std::vector<std::string>{"x", "y", "z", "magnitude"};
+  if (n.has("node")) {
+    n.allow_keys({"name", "node", "quantity", "component"});
+    p.kind = ProbeSpec::Kind::node;
+    const auto s = n.map("node");
+    s.allow_keys({"at"});
+    p.node = selector(s, dim);
+    p.quantity = n.choice("quantity", {"displacement", "velocity", "position", "reaction", "rotation"});
+  } else if (n.has("body")) {
+    n.allow_keys({"name", "body", "quantity", "component"});
+    p.kind = ProbeSpec::Kind::body;
+    p.body = n.text("body");
+    p.quantity = n.choice("quantity", {"position", "velocity", "angle", "angular_velocity", "angular_momentum"});
+  } else {
+    n.allow_keys({"name", "energy"});
+    p.kind = ProbeSpec::Kind::energy;
+    p.quantity = n.choice("energy", {"kinetic", "internal", "external_work", "total"});
+    p.component = "magnitude";
+    return p;
+  }
+  if (p.quantity == "rotation" || p.quantity == "angle" || (dim == 2 && p.quantity == "angular_velocity")) {
+    if (dim == 3 && p.quantity != "rotation") {
+      p.component = n.choice("component", {"x", "y", "z", "magnitude"});
+    } else {
+      n.allow_keys({"name", "node", "body", "quantity"});
+      p.component = "z";
+    }
+  } else {
+    std::vector<const char*> c;
+    for (const auto& s : comps) c.push_back(s.c_str());
+    const auto v = n.text("component");
+    bool ok = false;
+    for (const auto& s : comps) ok = ok || s == v;
+    if (!ok) {
+      std::string list;
+      for (const auto& s : comps) list += (list.empty() ? "" : ", ") + s;
+      n.fail("component", "unknown component '" + v + "' (allowed: " + list + ")");
+    }
+    p.component = v;
+  }
+  return p;
+}
+
+MetricSpec metric(const CaseNode& n) {
+  n.allow_keys({"name", "probe", "kind", "reference", "tolerance", "relative_tolerance", "window", "unit", "note"});
+  MetricSpec m;
+  m.name = n.text("name");
+  m.probe = n.text("probe");
+  m.kind = n.choice("kind", {"relaxed", "final", "max", "min", "mean", "amplitude", "frequency",
+                             "max_relative_drift"});
+  if (n.has("reference")) m.reference = n.real("reference");
+  if (n.has("tolerance")) m.tolerance = n.real("tolerance", Bounds::non_negative());
+  if (n.has("relative_tolerance")) m.relative_tolerance = n.real("relative_tolerance", Bounds::non_negative());
+  if (m.tolerance && m.relative_tolerance) n.fail("relative_tolerance", "give 'tolerance' or 'relative_tolerance'");
+  if ((m.tolerance || m.relative_tolerance) && !m.reference && m.kind != "max_relative_drift")
+    n.fail("tolerance", "a tolerance needs a 'reference'");
+  if (n.has("window")) {
+    const auto w = n.reals("window", 2, Bounds::non_negative());
+    if (!(w[1] > w[0])) n.fail("window", "expected [start, end] with end > start");
+    m.window_start = w[0];
+    m.window_end = w[1];
+  }
+  m.unit = n.text_or("unit", "");
+  m.note = n.text_or("note", "");
+  return m;
+}
+
+CaseSpec parse(const CaseNode& root) {
+  root.allow_keys({"case", "description", "dimension", "time", "gravity", "relaxation", "curves", "materials",
+                   "parts", "boundary", "loads", "lumped_masses", "springs", "probes", "metrics", "output"});
+  CaseSpec c;
+  c.file = root.file();
+  c.name = root.text("case");
+  c.description = root.text_or("description", "");
+  const auto dim = root.integer("dimension", Bounds::closed(2, 3));
+  c.dimension = static_cast<int>(dim);
+  const int d = c.dimension;
+
+  const auto t = root.map("time");
+  t.allow_keys({"end", "output_interval", "safety_factor", "max_step", "min_step_ratio"});
+  c.end_time = t.real("end", Bounds::non_negative());
+  c.output_interval = t.real("output_interval", Bounds::positive());
+  c.safety_factor = t.real_or("safety_factor", 0.9, {0.0, 1.0, true, false});
+  if (t.has("max_step")) c.max_step = t.real("max_step", Bounds::positive());
+  c.min_step_ratio = t.real_or("min_step_ratio", 1e-3, {0.0, 1.0, true, true});
+
+  if (root.has("output")) {
+    const auto o = root.map("output");
+    o.allow_keys({"fields", "field_interval"});
+    c.write_fields = o.boolean_or("fields", true);
+    c.field_interval = o.real_or("field_interval", 0.0, Bounds::non_negative());
+  }
+  if (root.has("gravity")) c.gravity = point(root, "gravity", d);
+
+  if (auto r = root.optional_map("relaxation")) {
+    r->allow_keys({"damping", "tolerance", "hold_steps", "min_time", "max_time"});
+    c.relaxation.enabled = true;
+    c.relaxation.damping = r->real("damping", Bounds::positive());
+    c.relaxation.tolerance = r->real_or("tolerance", 1e-8, {0.0, 1.0, true, true});
+    c.relaxation.hold_steps = static_cast<int>(r->integer_or("hold_steps", 20, Bounds::closed(1, 1e9)));
+    c.relaxation.min_time = r->real_or("min_time", 0.0, Bounds::non_negative());
+    c.relaxation.max_time = r->real("max_time", Bounds::positive());
+  }
+
+  if (auto cs = root.optional_map("curves")) {
+    for (auto it = cs->yaml().begin(); it != cs->yaml().end(); ++it) {
+      const std::string name = it->first.as<std::string>();
+      const auto cn = cs->map(name);
+      cn.allow_keys({"t", "value"});
+      CurveSpec cv;
+      cv.name = name;
+      cv.t = cn.real_list("t", 1, Bounds::non_negative());
+      cv.value = cn.real_list("value", 1);
+      if (cv.t.size() != cv.value.size()) cn.fail("value", "needs as many values as 't'");
+      for (std::size_t i = 1; i < cv.t.size(); ++i)
+        if (!(cv.t[i] > cv.t[i - 1])) cn.fail("t", "times must increase strictly");
+      c.curves.push_back(cv);
+    }
+  }
+  auto check_curve = [&](const CaseNode& n, const std::string& key, const std::string& name) {
+    if (!name.empty() && !c.curve(name)) {
+      std::string list;
+      for (const auto& cv : c.curves) list += (list.empty() ? "" : ", ") + cv.name;
+      n.fail(key, "unknown curve '" + name + "' (defined: " + (list.empty() ? "none" : list) + ")");
+    }
+  };
+
+  if (auto ms = root.optional_map("materials")) {
+    for (auto it = ms->yaml().begin(); it != ms->yaml().end(); ++it) {
+      const std::string name = it->first.as<std::string>();
+      c.materials.push_back(material(ms->map(name), name));
+    }
+  }
+
+  std::set<std::string> part_names;
+  for (const auto& pn : root.sequence("parts")) {
+    auto p = part(pn, d);
+    if (!part_names.insert(p.name).second) pn.fail("name", "duplicate part name '" + p.name + "'");
+    if (p.kind != PartSpec::Kind::rigid && !c.material(p.material)) {
+      std::string list;
+      for (const auto& m : c.materials) list += (list.empty() ? "" : ", ") + m.name;
+      pn.fail("material", "unknown material '" + p.material + "' (defined: " + (list.empty() ? "none" : list) + ")");
+    }
+    if (p.kind == PartSpec::Kind::beam && p.plane_strain &&
+        c.material(p.material)->kind != MaterialSpec::Kind::elastic)
+      pn.fail("plane_strain", "plane strain beams are elastic only (the J2 beam is in uniaxial stress)");
+    if (p.kind == PartSpec::Kind::rigid && pn.has("prescribed_velocity"))
+      check_curve(pn.map("prescribed_velocity"), "curve", p.prescribed_curve);
+    c.parts.push_back(std::move(p));
+  }
+  if (c.parts.empty()) root.fail("parts", "expected at least one part");
+
+  auto check_selector = [&](const CaseNode& n, const NodeSelector& s) {
+    if (s.kind == NodeSelector::Kind::part && !part_names.count(s.part)) n.fail("part", "unknown part '" + s.part + "'");
+  };
+
+  if (root.has("boundary")) {
+    for (const auto& bn : root.sequence("boundary")) {
+      bn.allow_keys({"at", "part", "box", "fix", "velocity", "curve"});
+      BoundarySpec b;
+      b.nodes = selector(bn, d);
+      check_selector(bn, b.nodes);
+      if (bn.has("fix")) b.fix = dof_list(bn, "fix", d);
+      if (bn.has("velocity")) b.velocity = point(bn, "velocity", d);
+      b.curve = bn.text_or("curve", "");
+      check_curve(bn, "curve", b.curve);
+      if (b.fix.empty() && !b.velocity) bn.fail_here("give 'fix' (dofs) and/or 'velocity'");
+      c.boundaries.push_back(b);
+    }
+  }
+  if (root.has("loads")) {
+    for (const auto& ln : root.sequence("loads")) {
+      ln.allow_keys({"at", "part", "box", "force", "moment", "curve"});
+      LoadSpec l;
+      l.nodes = selector(ln, d);
+      check_selector(ln, l.nodes);
+      if (!ln.has("force") && !ln.has("moment")) ln.fail_here("give 'force' and/or 'moment'");
+      if (ln.has("force")) l.force = point(ln, "force", d);
+      if (ln.has("moment")) {
+        if (d == 2)
+          l.moment = {0, 0, ln.real("moment")};
+        else
+          l.moment = point(ln, "moment", 3);
+      }
+      l.curve = ln.text_or("curve", "");
+      check_curve(ln, "curve", l.curve);
+      c.loads.push_back(l);
+    }
+  }
+  if (root.has("lumped_masses")) {
+    for (const auto& mn : root.sequence("lumped_masses")) {
+      mn.allow_keys({"at", "part", "box", "mass"});
+      LumpedMassSpec m;
+      m.nodes = selector(mn, d);
+      check_selector(mn, m.nodes);
+      m.mass = mn.real("mass", Bounds::positive());
+      c.lumped_masses.push_back(m);
+    }
+  }
+  if (root.has("springs")) {
+    for (const auto& sn : root.sequence("springs")) {
+      sn.allow_keys({"from", "to", "stiffness", "damping"});
+      SpringSpec s;
+      const auto a = sn.map("from");
+      a.allow_keys({"at"});
+      s.a = selector(a, d);
+      if (sn.has("to")) {
+        const auto b = sn.map("to");
+        b.allow_keys({"at"});
+        s.b = selector(b, d);
+      }
+      s.stiffness = sn.real_or("stiffness", 0.0, Bounds::non_negative());
+      s.damping = sn.real_or("damping", 0.0, Bounds::non_negative());
+      if (s.stiffness == 0 && s.damping == 0) sn.fail_here("give 'stiffness' and/or 'damping' > 0");
+      c.springs.push_back(s);
+    }
+  }
+  std::set<std::string> probe_names;
+  if (root.has("probes")) {
+    for (const auto& pn : root.sequence("probes")) {
+      auto p = probe(pn, d);
+      if (!probe_names.insert(p.name).second) pn.fail("name", "duplicate probe name '" + p.name + "'");
+      if (p.kind == ProbeSpec::Kind::body) {
+        bool ok = false;
+        for (const auto& part : c.parts) ok = ok || (part.name == p.body && part.kind == PartSpec::Kind::rigid);
+        if (!ok) pn.fail("body", "no rigid part named '" + p.body + "'");
+      }
+      c.probes.push_back(p);
+    }
+  }
+  if (root.has("metrics")) {
+    for (const auto& mn : root.sequence("metrics")) {
+      auto m = metric(mn);
+      if (!probe_names.count(m.probe)) mn.fail("probe", "unknown probe '" + m.probe + "'");
+      if (m.kind == "relaxed" && !c.relaxation.enabled)
+        mn.fail("kind", "'relaxed' needs a 'relaxation' section");
+      c.metrics.push_back(m);
+    }
+  }
+  if (c.end_time == 0 && !c.relaxation.enabled) t.fail("end", "must be > 0 unless the case relaxes");
+  return c;
+}
+
+}  // namespace
+
+CaseSpec load_case(const std::string& path) { return parse(CaseNode::load_file(path)); }
+CaseSpec load_case_string(const std::string& text, const std::string& file) {
+  return parse(CaseNode::load_string(text, file));
+}
+
+}  // namespace wavestrike::fe

@@ -1,0 +1,160 @@
+#include "wavestrike/fe/io/probes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace wavestrike::fe {
+
+template <int D>
+Probe<D>::Probe(const ProbeSpec& spec, const Solver<D>& solver) : spec_(spec) {
+  if (spec.kind == ProbeSpec::Kind::node) {
+    node_ = select_nodes(solver.model(), spec.node).front();
+  } else if (spec.kind == ProbeSpec::Kind::body) {
+    const auto& bodies = solver.model().bodies;
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (bodies[i].name == spec.body) body_ = static_cast<int>(i);
+  }
+}
+
+template <int D>
+std::string Probe<D>::unit() const {
+  const auto& q = spec_.quantity;
+  if (spec_.kind == ProbeSpec::Kind::energy) return "J";
+  if (q == "displacement" || q == "position") return "m";
+  if (q == "velocity") return "m/s";
+  if (q == "reaction") return "N";
+  if (q == "rotation" || q == "angle") return "deg";
+  if (q == "angular_velocity") return "deg/s";
+  if (q == "angular_momentum") return "kg m2/s";
+  return "";
+}
+
+namespace {
+template <typename Vt>
+double component(const Vt& v, const std::string& c) {
+  if (c == "x") return v[0];
+  if (c == "y") return v[1];
+  if (c == "z") return v.size() > 2 ? v[2] : (v.size() == 1 ? v[0] : 0.0);
+  return v.norm();
+}
+}  // namespace
+
+template <int D>
+double Probe<D>::sample(const Solver<D>& solver) const {
+  const auto& m = solver.model();
+  const auto& q = spec_.quantity;
+  const double deg = 180.0 / std::numbers::pi;
+  if (spec_.kind == ProbeSpec::Kind::energy) {
+    const auto& e = solver.energies();
+    if (q == "kinetic") return e.kinetic;
+    if (q == "internal") return e.internal;
+    if (q == "external_work") return e.external_work;
+    return e.kinetic + e.internal;
+  }
+  if (spec_.kind == ProbeSpec::Kind::node) {
+    const int n = node_;
+    if (q == "displacement") return component(Vec<D>(m.x[n] - m.x0[n]), spec_.component);
+    if (q == "position") return component(m.x[n], spec_.component);
+    if (q == "velocity") return component(m.v[n], spec_.component);
+    if (q == "reaction") return component(m.reaction[n], spec_.component);
+    return deg * m.rot[n][0];  // rotation (2D beams)
+  }
+  const auto& b = m.bodies[body_];
+  if (q == "position") return component(b.x_cg, spec_.component);
+  if (q == "velocity") return component(b.v_cg, spec_.component);
+  if (q == "angular_momentum") return component(b.angular_momentum, spec_.component);
+  if (q == "angular_velocity") return deg * component(b.angular_velocity(), spec_.component);
+  if constexpr (D == 2) {
+    return deg * b.angle;
+  } else {
+    const Eigen::AngleAxisd aa(b.orientation);
+    return deg * component(Eigen::Vector3d(aa.angle() * aa.axis()), spec_.component);
+  }
+}
+
+double series_amplitude(const Series& s, double t0, double t1) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < s.t.size(); ++i)
+    if (s.t[i] >= t0 && s.t[i] <= t1) {
+      lo = std::min(lo, s.value[i]);
+      hi = std::max(hi, s.value[i]);
+    }
+  return 0.5 * (hi - lo);
+}
+
+double series_frequency(const Series& s, double t0, double t1) {
+  double sum = 0;
+  int count = 0;
+  for (std::size_t i = 0; i < s.t.size(); ++i)
+    if (s.t[i] >= t0 && s.t[i] <= t1) {
+      sum += s.value[i];
+      ++count;
+    }
+  if (count < 3) return std::nan("");
+  const double mean = sum / count;
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < s.t.size(); ++i) {
+    if (s.t[i - 1] < t0 || s.t[i] > t1) continue;
+    const double a = s.value[i - 1] - mean, b = s.value[i] - mean;
+    if ((a < 0 && b >= 0) || (a > 0 && b <= 0)) crossings.push_back(s.t[i - 1] + (s.t[i] - s.t[i - 1]) * a / (a - b));
+  }
+  if (crossings.size() < 3) return std::nan("");
+  return (crossings.size() - 1) / (2.0 * (crossings.back() - crossings.front()));
+}
+
+common::Metric compute_metric(const MetricSpec& spec, const Series& s, double relaxed) {
+  common::Metric m;
+  m.name = spec.name;
+  m.unit = spec.unit;
+  m.note = spec.note;
+  const double t0 = spec.window_start;
+  const double t1 = spec.window_end ? *spec.window_end : std::numeric_limits<double>::infinity();
+  double v = std::nan("");
+  if (spec.kind == "relaxed") {
+    v = relaxed;
+  } else if (spec.kind == "final") {
+    v = s.value.empty() ? std::nan("") : s.value.back();
+  } else if (spec.kind == "amplitude") {
+    v = series_amplitude(s, t0, t1);
+  } else if (spec.kind == "frequency") {
+    v = series_frequency(s, t0, t1);
+  } else if (spec.kind == "max_relative_drift") {
+    double worst = 0;
+    if (!s.value.empty()) {
+      const double ref = s.value.front();
+      for (double x : s.value) worst = std::max(worst, std::abs(x - ref) / std::max(std::abs(ref), 1e-300));
+    }
+    v = worst;
+  } else {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < s.t.size(); ++i)
+      if (s.t[i] >= t0 && s.t[i] <= t1) {
+        lo = std::min(lo, s.value[i]);
+        hi = std::max(hi, s.value[i]);
+        sum += s.value[i];
+        ++n;
+      }
+    v = spec.kind == "max" ? hi : spec.kind == "min" ? lo : (n ? sum / n : std::nan(""));
+  }
+  m.value = v;
+  if (spec.kind == "max_relative_drift") {
+    m.reference = spec.reference ? *spec.reference : 0.0;
+    if (spec.tolerance) m.tolerance = *spec.tolerance;
+    if (spec.relative_tolerance) m.tolerance = *spec.relative_tolerance;
+    m.pass = std::isfinite(v) && (!m.tolerance || v <= *m.tolerance);
+    return m;
+  }
+  m.reference = spec.reference;
+  if (spec.tolerance) m.tolerance = *spec.tolerance;
+  if (spec.relative_tolerance && spec.reference) m.tolerance = *spec.relative_tolerance * std::abs(*spec.reference);
+  m.pass = std::isfinite(v) && (!m.tolerance || !m.reference || std::abs(v - *m.reference) <= *m.tolerance);
+  return m;
+}
+
+template class Probe<2>;
+template class Probe<3>;
+
+}  // namespace wavestrike::fe

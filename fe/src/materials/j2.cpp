@@ -1,0 +1,91 @@
+#include "wavestrike/fe/materials/j2.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace wavestrike::fe {
+
+Hardening::Hardening(Real yield, Real slope) : strain_{0.0}, stress_{yield}, slope_{slope} {}
+
+Hardening::Hardening(std::vector<Real> plastic_strain, std::vector<Real> stress)
+    : strain_(std::move(plastic_strain)), stress_(std::move(stress)) {
+  if (strain_.size() != stress_.size() || strain_.size() < 2 || strain_[0] != 0.0)
+    throw std::invalid_argument("Hardening: table needs >= 2 points starting at plastic strain 0");
+  slope_.resize(strain_.size());
+  for (std::size_t k = 0; k + 1 < strain_.size(); ++k)
+    slope_[k] = (stress_[k + 1] - stress_[k]) / (strain_[k + 1] - strain_[k]);
+  slope_.back() = slope_[slope_.size() - 2];  // continued with the last slope
+}
+
+Real Hardening::flow_stress(Real eps_p) const {
+  std::size_t k = 0;
+  while (k + 1 < strain_.size() && eps_p >= strain_[k + 1]) ++k;
+  return stress_[k] + slope_[k] * (eps_p - strain_[k]);
+}
+
+Real Hardening::solve_increment(Real a, Real b, Real eps_p0) const {
+  std::size_t k = 0;
+  while (k + 1 < strain_.size() && eps_p0 >= strain_[k + 1]) ++k;
+  // On segment k, sigma_bar(e) = stress_[k] + slope_[k] (e - strain_[k]) is linear, so the consistency
+  // condition is linear in x; if the root leaves the segment, move on (sigma_bar is continuous).
+  for (;; ++k) {
+    const Real x = (a - stress_[k] - slope_[k] * (eps_p0 - strain_[k])) / (b + slope_[k]);
+    if (k + 1 >= strain_.size() || eps_p0 + x <= strain_[k + 1]) return x;
+  }
+}
+
+J2Material J2Material::elastic(Real e, Real nu) {
+  J2Material m;
+  m.youngs_modulus = e;
+  m.poisson_ratio = nu;
+  m.shear_modulus = e / (2 * (1 + nu));
+  m.bulk_modulus = e / (3 * (1 - 2 * nu));
+  return m;
+}
+
+J2Material J2Material::with_hardening(Real e, Real nu, Hardening h) {
+  J2Material m = elastic(e, nu);
+  m.plastic = true;
+  m.hardening = std::move(h);
+  return m;
+}
+
+Eigen::Matrix3d J2Material::stress_3d(const Eigen::Matrix3d& eps, Eigen::Matrix3d& eps_plastic,
+                                      Real& eps_bar) const {
+  const Real tr = eps.trace();
+  const Eigen::Matrix3d eye = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d s = 2 * shear_modulus * ((eps - eps_plastic) - (tr / 3.0) * eye);  // plastic strain is deviatoric
+  if (plastic) {
+    const Real norm = s.norm();
+    const Real q_trial = std::sqrt(1.5) * norm;  // von Mises equivalent of the trial state
+    const Real f = q_trial - hardening.flow_stress(eps_bar);
+    if (f > 0) {
+      // In terms of x = d(eps_bar) = sqrt(2/3) dgamma, the consistency condition of Box 3.2 reads
+      // q_trial - 3 G x - sigma_bar(eps_bar + x) = 0.
+      const Real x = hardening.solve_increment(q_trial, 3 * shear_modulus, eps_bar);
+      const Eigen::Matrix3d n = s / norm;
+      const Real dgamma = std::sqrt(1.5) * x;
+      s -= 2 * shear_modulus * dgamma * n;
+      eps_plastic += dgamma * n;
+      eps_bar += x;
+    }
+  }
+  return s + bulk_modulus * tr * eye;
+}
+
+Real J2Material::stress_1d(Real eps, Real& eps_plastic, Real& eps_bar, Real modulus) const {
+  Real sigma = modulus * (eps - eps_plastic);
+  if (plastic) {
+    const Real f = std::abs(sigma) - hardening.flow_stress(eps_bar);
+    if (f > 0) {
+      const Real x = hardening.solve_increment(std::abs(sigma), modulus, eps_bar);
+      const Real sign = sigma > 0 ? 1.0 : -1.0;
+      sigma -= sign * modulus * x;
+      eps_plastic += sign * x;
+      eps_bar += x;
+    }
+  }
+  return sigma;
+}
+
+}  // namespace wavestrike::fe

@@ -1,0 +1,499 @@
+// Builds the discrete model of a case: meshes from the primitives, lumped masses, rigid bodies with their
+// slaved surface nodes, boundary conditions, loads, springs and the contact interface.
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "wavestrike/common/case_file.hpp"
+#include "wavestrike/fe/model.hpp"
+
+namespace wavestrike::fe {
+
+using common::CaseError;
+
+template <int D>
+int Model<D>::add_node(const V& p, int part, bool rotation) {
+  x0.push_back(p);
+  x.push_back(p);
+  v.push_back(V::Zero());
+  f_int.push_back(V::Zero());
+  f_ext.push_back(V::Zero());
+  f_interface.push_back(V::Zero());
+  f_work_prev.push_back(V::Zero());
+  reaction.push_back(V::Zero());
+  rot.push_back(W::Zero());
+  omega.push_back(W::Zero());
+  m_int.push_back(W::Zero());
+  m_ext.push_back(W::Zero());
+  m_work_prev.push_back(W::Zero());
+  mass.push_back(0.0);
+  rot_inertia.push_back(0.0);
+  fixed.push_back(0u);
+  has_rotation.push_back(rotation ? 1 : 0);
+  body.push_back(-1);
+  node_part.push_back(part);
+  return static_cast<int>(x.size()) - 1;
+}
+
+namespace {
+
+template <int D>
+Vec<D> to_vec(const Point3& p) {
+  Vec<D> v;
+  for (int i = 0; i < D; ++i) v[i] = p[i];
+  return v;
+}
+
+template <int D>
+Real tolerance_of(const Model<D>& m) {
+  if (m.x0.empty()) return 1e-9;
+  Vec<D> lo = m.x0[0], hi = m.x0[0];
+  for (const auto& p : m.x0) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return 1e-6 * std::max((hi - lo).norm(), Real(1e-3));
+}
+
+unsigned dof_bits(const std::vector<std::string>& dofs, int dim) {
+  unsigned bits = 0;
+  for (const auto& d : dofs) {
+    if (d == "x") bits |= 1u << 0;
+    if (d == "y") bits |= 1u << 1;
+    if (d == "z") bits |= 1u << 2;
+    if (dim == 2 && d == "rz") bits |= 1u << 2;
+    if (dim == 3 && d == "rx") bits |= 1u << 3;
+    if (dim == 3 && d == "ry") bits |= 1u << 4;
+    if (dim == 3 && d == "rz") bits |= 1u << 5;
+  }
+  return bits;
+}
+
+[[noreturn]] void fail_at(const NodeSelector& s, const std::string& problem) {
+  throw CaseError(s.file, s.line, s.kind == NodeSelector::Kind::part ? "part" : (s.kind == NodeSelector::Kind::at ? "at" : "box"),
+                  problem);
+}
+
+/// Surface nodes of a rigid shape with a tributary area (3D) or length (2D) each.
+template <int D>
+void rigid_surface(const RigidShapeSpec& s, std::vector<Vec<D>>& pts, std::vector<Real>& area) {
+  using V = Vec<D>;
+  if constexpr (D == 2) {
+    if (s.kind == RigidShapeSpec::Kind::circle) {
+      const int n = std::max(8, static_cast<int>(std::ceil(2 * std::numbers::pi * s.radius / s.node_spacing)));
+      for (int i = 0; i < n; ++i) {
+        const Real a = 2 * std::numbers::pi * i / n;
+        pts.push_back(V(s.centre[0] + s.radius * std::cos(a), s.centre[1] + s.radius * std::sin(a)));
+        area.push_back(2 * std::numbers::pi * s.radius / n);
+      }
+    } else {
+      const std::size_t nv = s.points.size();
+      std::vector<std::size_t> start;
+      for (std::size_t i = 0; i < nv; ++i) {
+        const V a = to_vec<2>(s.points[i]), b = to_vec<2>(s.points[(i + 1) % nv]);
+        const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / s.node_spacing)));
+        const Real seg = (b - a).norm() / n;
+        for (int k = 0; k < n; ++k) {
+          pts.push_back(a + (b - a) * (Real(k) / n));
+          area.push_back(0.0);
+        }
+        // half of each segment to each of its end nodes
+        const std::size_t first = pts.size() - n;
+        for (int k = 0; k < n; ++k) {
+          area[first + k] += 0.5 * seg;
+          if (k + 1 < n) area[first + k + 1] += 0.5 * seg;
+        }
+        start.push_back(first);
+        (void)start;
+      }
+      // the closing half-segment of each edge goes to the next edge's first vertex
+      std::size_t idx = 0;
+      for (std::size_t i = 0; i < nv; ++i) {
+        const V a = to_vec<2>(s.points[i]), b = to_vec<2>(s.points[(i + 1) % nv]);
+        const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / s.node_spacing)));
+        idx += n;
+        area[idx % pts.size()] += 0.5 * (b - a).norm() / n;
+      }
+    }
+  } else {
+    const V c = to_vec<3>(s.centre);
+    if (s.kind == RigidShapeSpec::Kind::box) {
+      int n[3];
+      for (int i = 0; i < 3; ++i) n[i] = std::max(1, static_cast<int>(std::ceil(s.size[i] / s.node_spacing)));
+      std::map<std::array<int, 3>, int> id;
+      auto node = [&](int i, int j, int k) {
+        const std::array<int, 3> key{i, j, k};
+        auto it = id.find(key);
+        if (it != id.end()) return it->second;
+        V p;
+        const int ijk[3] = {i, j, k};
+        for (int a = 0; a < 3; ++a) p[a] = c[a] - 0.5 * s.size[a] + s.size[a] * ijk[a] / n[a];
+        pts.push_back(p);
+        area.push_back(0.0);
+        id[key] = static_cast<int>(pts.size()) - 1;
+        return static_cast<int>(pts.size()) - 1;
+      };
+      for (int axis = 0; axis < 3; ++axis) {
+        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+        const Real cell = (s.size[a1] / n[a1]) * (s.size[a2] / n[a2]);
+        for (int side = 0; side < 2; ++side)
+          for (int i = 0; i < n[a1]; ++i)
+            for (int j = 0; j < n[a2]; ++j)
+              for (int di = 0; di < 2; ++di)
+                for (int dj = 0; dj < 2; ++dj) {
+                  int ijk[3];
+                  ijk[axis] = side * n[axis];
+                  ijk[a1] = i + di;
+                  ijk[a2] = j + dj;
+                  area[node(ijk[0], ijk[1], ijk[2])] += 0.25 * cell;
+                }
+      }
+    } else {
+      const Real r = s.radius, len = s.length;
+      const int nt = std::max(8, static_cast<int>(std::ceil(2 * std::numbers::pi * r / s.node_spacing)));
+      const int nz = std::max(1, static_cast<int>(std::ceil(len / s.node_spacing)));
+      const int nr = std::max(1, static_cast<int>(std::ceil(r / s.node_spacing)));
+      const Real dz = len / nz, dth = 2 * std::numbers::pi / nt, dr = r / nr;
+      for (int k = 0; k <= nz; ++k)
+        for (int i = 0; i < nt; ++i) {
+          pts.push_back(c + V(r * std::cos(i * dth), r * std::sin(i * dth), -0.5 * len + k * dz));
+          Real a = r * dth * dz * ((k == 0 || k == nz) ? 0.5 : 1.0);
+          if (k == 0 || k == nz) a += (r * r - std::pow(r - 0.5 * dr, 2)) * 0.5 * dth;  // outer cap annulus
+          area.push_back(a);
+        }
+      for (int side = 0; side < 2; ++side) {
+        const Real z = side ? 0.5 * len : -0.5 * len;
+        pts.push_back(c + V(0, 0, z));
+        area.push_back(std::numbers::pi * std::pow(0.5 * dr, 2));
+        for (int ring = 1; ring < nr; ++ring)
+          for (int i = 0; i < nt; ++i) {
+            const Real rr = ring * dr;
+            pts.push_back(c + V(rr * std::cos(i * dth), rr * std::sin(i * dth), z));
+            area.push_back((std::pow(rr + 0.5 * dr, 2) - std::pow(rr - 0.5 * dr, 2)) * 0.5 * dth);
+          }
+      }
+    }
+  }
+}
+
+/// Centroid and inertia tensor of a uniform rigid shape of mass m, about the centroid.
+template <int D>
+void rigid_mass_properties(const RigidShapeSpec& s, Real m, Vec<D>& centroid, Eigen::Matrix<Real, D == 2 ? 1 : 3, D == 2 ? 1 : 3>& inertia) {
+  if constexpr (D == 2) {
+    if (s.kind == RigidShapeSpec::Kind::circle) {
+      centroid = to_vec<2>(s.centre);
+      inertia(0, 0) = 0.5 * m * s.radius * s.radius;  // uniform disc
+    } else {
+      // polygon area moments (shoelace sums)
+      Real a2 = 0, cx = 0, cy = 0, iz = 0;
+      const std::size_t n = s.points.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& p = s.points[i];
+        const auto& q = s.points[(i + 1) % n];
+        const Real cr = p[0] * q[1] - q[0] * p[1];
+        a2 += cr;
+        cx += (p[0] + q[0]) * cr;
+        cy += (p[1] + q[1]) * cr;
+        iz += cr * (p[0] * p[0] + p[0] * q[0] + q[0] * q[0] + p[1] * p[1] + p[1] * q[1] + q[1] * q[1]);
+      }
+      const Real area = 0.5 * a2;
+      centroid = Vec<2>(cx / (3 * a2), cy / (3 * a2));
+      const Real j_origin = iz / 12.0;
+      inertia(0, 0) = m * (j_origin / area - centroid.squaredNorm());
+    }
+  } else {
+    centroid = to_vec<3>(s.centre);
+    inertia.setZero();
+    if (s.kind == RigidShapeSpec::Kind::box) {
+      const Real a = s.size[0], b = s.size[1], c = s.size[2];
+      inertia(0, 0) = m * (b * b + c * c) / 12;
+      inertia(1, 1) = m * (a * a + c * c) / 12;
+      inertia(2, 2) = m * (a * a + b * b) / 12;
+    } else {
+      const Real r = s.radius, l = s.length;
+      inertia(0, 0) = inertia(1, 1) = m * (3 * r * r + l * l) / 12;
+      inertia(2, 2) = 0.5 * m * r * r;
+    }
+  }
+}
+
+}  // namespace
+
+template <int D>
+std::vector<int> select_nodes(const Model<D>& m, const NodeSelector& s) {
+  std::vector<int> out;
+  const Real tol = tolerance_of(m);
+  if (s.kind == NodeSelector::Kind::at) {
+    const Vec<D> p = to_vec<D>(s.at);
+    int best = -1;
+    Real best_d = 1e300;
+    for (std::size_t i = 0; i < m.x0.size(); ++i) {
+      const Real d = (m.x0[i] - p).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(i);
+      }
+    }
+    if (best < 0 || best_d > tol)
+      fail_at(s, "no node at this point (nearest is " + std::to_string(best_d) + " m away; tolerance " +
+                     std::to_string(tol) + " m)");
+    out.push_back(best);
+  } else if (s.kind == NodeSelector::Kind::part) {
+    for (std::size_t i = 0; i < m.x0.size(); ++i)
+      if (m.node_part[i] >= 0 && m.part_names[m.node_part[i]] == s.part) out.push_back(static_cast<int>(i));
+    if (out.empty()) fail_at(s, "part '" + s.part + "' has no nodes");
+  } else {
+    const Vec<D> lo = to_vec<D>(s.box_min), hi = to_vec<D>(s.box_max);
+    for (std::size_t i = 0; i < m.x0.size(); ++i) {
+      const auto& p = m.x0[i];
+      bool in = true;
+      for (int k = 0; k < D; ++k) in = in && p[k] >= lo[k] - tol && p[k] <= hi[k] + tol;
+      if (in) out.push_back(static_cast<int>(i));
+    }
+    if (out.empty()) fail_at(s, "no node inside this box");
+  }
+  return out;
+}
+
+template <int D>
+Model<D> build_model(const CaseSpec& spec) {
+  using V = Vec<D>;
+  using W = typename Model<D>::W;
+  constexpr int R = Model<D>::R;
+  if (spec.dimension != D) throw std::logic_error("build_model: dimension mismatch");
+  Model<D> m;
+  m.curves = spec.curves;
+  m.gravity = to_vec<D>(spec.gravity);
+  auto curve_id = [&](const std::string& n) {
+    for (std::size_t i = 0; i < spec.curves.size(); ++i)
+      if (spec.curves[i].name == n) return static_cast<int>(i);
+    return -1;
+  };
+  std::map<std::string, int> beam_material;
+  auto material_of = [&](const std::string& name) -> const MaterialSpec& { return *spec.material(name); };
+
+  // Characteristic size for merging line-mesh end nodes with existing nodes.
+  Real size = 1e-3;
+  for (const auto& p : spec.parts) {
+    if (p.kind == PartSpec::Kind::rigid) continue;
+    Real d = 0;
+    for (int i = 0; i < 3; ++i) d += std::pow(p.line.to[i] - p.line.from[i], 2);
+    size = std::max(size, std::sqrt(d));
+  }
+  const Real merge_tol = 1e-6 * size;
+  auto find_existing = [&](const V& p) {
+    for (std::size_t i = 0; i < m.x0.size(); ++i)
+      if ((m.x0[i] - p).norm() <= merge_tol) return static_cast<int>(i);
+    return -1;
+  };
+
+  // Rigid bodies first, so that cables can end on their surface nodes (fairleads).
+  for (const auto& p : spec.parts) {
+    const int part_id = static_cast<int>(m.part_names.size());
+    m.part_names.push_back(p.name);
+    m.part_kind.push_back(static_cast<int>(p.kind));
+    if (p.kind != PartSpec::Kind::rigid) continue;
+    RigidBody<D> b;
+    b.name = p.name;
+    b.mass = p.mass;
+    V centroid;
+    Eigen::Matrix<Real, R, R> inertia;
+    rigid_mass_properties<D>(p.shape, p.mass, centroid, inertia);
+    if (p.inertia) {
+      const auto& in = *p.inertia;
+      if constexpr (D == 2) {
+        inertia(0, 0) = in[0];
+      } else {
+        inertia.setZero();
+        for (int i = 0; i < 3; ++i) inertia(i, i) = in[i];
+        if (in.size() == 6) {
+          inertia(0, 1) = inertia(1, 0) = in[3];
+          inertia(1, 2) = inertia(2, 1) = in[4];
+          inertia(2, 0) = inertia(0, 2) = in[5];
+        }
+      }
+    }
+    b.x_cg = p.centre_of_gravity ? to_vec<D>(*p.centre_of_gravity) : centroid;
+    Eigen::Matrix<Real, D, D> frame = Eigen::Matrix<Real, D, D>::Identity();
+    if constexpr (D == 2) {
+      b.principal_inertia[0] = inertia(0, 0);
+      if (!(inertia(0, 0) > 0)) throw CaseError(spec.file, 0, "parts." + p.name + ".inertia", "must be > 0");
+    } else {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(inertia);
+      b.principal_inertia = es.eigenvalues();
+      frame = es.eigenvectors();
+      if (frame.determinant() < 0) frame.col(2) *= -1;
+      if (!(b.principal_inertia.minCoeff() > 0))
+        throw CaseError(spec.file, 0, "parts." + p.name + ".inertia", "the inertia tensor must be positive definite");
+      b.orientation = Eigen::Quaterniond(Eigen::Matrix3d(frame));
+    }
+    std::vector<V> pts;
+    std::vector<Real> area;
+    rigid_surface<D>(p.shape, pts, area);
+    const int body_id = static_cast<int>(m.bodies.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const int n = m.add_node(pts[i], part_id, false);
+      m.body[n] = body_id;
+      b.nodes.push_back(n);
+      b.offsets.push_back(frame.transpose() * (pts[i] - b.x_cg));
+      if (p.contact) {
+        m.interface_nodes.push_back(n);
+        m.interface_area.push_back(area[i]);
+      }
+    }
+    b.v_cg = to_vec<D>(p.velocity);
+    W w;
+    if constexpr (D == 2)
+      w[0] = p.angular_velocity[2];
+    else
+      w = Eigen::Vector3d(p.angular_velocity[0], p.angular_velocity[1], p.angular_velocity[2]);
+    b.set_angular_velocity(w);
+    for (const auto& c : p.constraints) (c.relaxation_only ? b.fixed_relaxation : b.fixed_always) |= dof_bits(c.dofs, D);
+    if (p.prescribed_velocity) {
+      b.prescribed = true;
+      b.prescribed_velocity = to_vec<D>(*p.prescribed_velocity);
+      b.prescribed_curve = curve_id(p.prescribed_curve);
+    }
+    m.bodies.push_back(b);
+  }
+
+  // Line meshes: cables and beams.
+  for (std::size_t pi = 0; pi < spec.parts.size(); ++pi) {
+    const auto& p = spec.parts[pi];
+    if (p.kind == PartSpec::Kind::rigid) continue;
+    const int part_id = static_cast<int>(pi);
+    const MaterialSpec& mat = material_of(p.material);
+    const V a = to_vec<D>(p.line.from), b = to_vec<D>(p.line.to);
+    const int ne = p.line.elements;
+    const bool beam = p.kind == PartSpec::Kind::beam;
+    std::vector<int> ids;
+    for (int k = 0; k <= ne; ++k) {
+      const V pt = a + (b - a) * (Real(k) / ne);
+      int id = (k == 0 || k == ne) ? find_existing(pt) : -1;
+      if (id < 0) id = m.add_node(pt, part_id, beam);
+      if (beam) m.has_rotation[id] = 1;
+      ids.push_back(id);
+    }
+    if (!beam) {
+      const Real rest = (p.line.length ? *p.line.length : (b - a).norm()) / ne;
+      const Real rho_a = mat.density * p.area;
+      for (int k = 0; k < ne; ++k) {
+        m.trusses.add(ids[k], ids[k + 1], rest, mat.youngs_modulus * p.area, rho_a, mat.density, p.tension_only,
+                      part_id);
+        for (int end = 0; end < 2; ++end) m.mass[ids[k + end]] += 0.5 * rho_a * rest;
+      }
+    } else if constexpr (D == 2) {
+      int mat_id;
+      auto it = beam_material.find(p.material);
+      if (it != beam_material.end()) {
+        mat_id = it->second;
+      } else {
+        J2Material jm = mat.kind == MaterialSpec::Kind::elastic
+                            ? J2Material::elastic(mat.youngs_modulus, mat.poisson_ratio)
+                            : J2Material::with_hardening(
+                                  mat.youngs_modulus, mat.poisson_ratio,
+                                  mat.curve_stress.empty() ? Hardening(mat.yield_stress, mat.hardening_modulus)
+                                                           : Hardening(mat.curve_plastic_strain, mat.curve_stress));
+        m.beams.materials.push_back(jm);
+        mat_id = static_cast<int>(m.beams.materials.size()) - 1;
+        beam_material[p.material] = mat_id;
+      }
+      const int sec = m.beams.add_section(p.integration_points, p.thickness, p.width);
+      m.beams.moduli.push_back(p.plane_strain ? mat.youngs_modulus / (1 - mat.poisson_ratio * mat.poisson_ratio)
+                                              : mat.youngs_modulus);
+      const Real l0 = (b - a).norm() / ne;
+      const Real angle0 = std::atan2(b[1] - a[1], b[0] - a[0]);
+      for (int k = 0; k < ne; ++k) {
+        m.beams.add(ids[k], ids[k + 1], l0, angle0, sec, mat_id, mat.density, part_id);
+        const std::size_t e = m.beams.size() - 1;
+        for (int end = 0; end < 2; ++end) {
+          m.mass[ids[k + end]] += 0.5 * m.beams.mass[e];
+          m.rot_inertia[ids[k + end]] += m.beams.rotary_inertia(e);
+        }
+      }
+      if (p.contact) {
+        const Real trib = l0 * p.width;
+        for (int k = 0; k <= ne; ++k) {
+          m.interface_nodes.push_back(ids[k]);
+          m.interface_area.push_back((k == 0 || k == ne) ? 0.5 * trib : trib);
+        }
+      }
+    }
+  }
+
+  // Boundary conditions.
+  for (const auto& bc : spec.boundaries) {
+    const unsigned bits = dof_bits(bc.fix, D);
+    for (int n : select_nodes(m, bc.nodes)) {
+      if (m.body[n] >= 0) fail_at(bc.nodes, "a node slaved to rigid body '" + m.bodies[m.body[n]].name +
+                                               "': constrain the body with its 'constraints' instead");
+      if ((bits >> D) && !m.has_rotation[n] && bc.nodes.kind == NodeSelector::Kind::at)
+        fail_at(bc.nodes, "rotations fixed on a node without rotational dofs (a cable node)");
+      m.fixed[n] |= bits;
+      if (bc.velocity) m.prescribed.push_back({n, bc.fix.empty() ? (1u << D) - 1 : bits, to_vec<D>(*bc.velocity), curve_id(bc.curve)});
+    }
+  }
+  for (auto& pr : m.prescribed) m.fixed[pr.node] &= ~pr.dofs;  // prescribed dofs are driven, not fixed
+  // Loads.
+  for (const auto& l : spec.loads) {
+    for (int n : select_nodes(m, l.nodes)) {
+      W mom;
+      if constexpr (D == 2)
+        mom[0] = l.moment[2];
+      else
+        mom = Eigen::Vector3d(l.moment[0], l.moment[1], l.moment[2]);
+      if (mom.norm() > 0 && !m.has_rotation[n]) fail_at(l.nodes, "a moment on a node without rotational dofs");
+      m.loads.push_back({n, to_vec<D>(l.force), mom, curve_id(l.curve)});
+    }
+  }
+  for (const auto& lm : spec.lumped_masses) {
+    for (int n : select_nodes(m, lm.nodes)) {
+      if (m.body[n] >= 0) fail_at(lm.nodes, "a lumped mass on a rigid-body node: add it to the body's mass");
+      m.mass[n] += lm.mass;
+    }
+  }
+  for (const auto& s : spec.springs) {
+    typename Model<D>::Spring sp{};
+    const auto na = select_nodes(m, s.a);
+    sp.a = na[0];
+    sp.b = -1;
+    sp.anchor = m.x0[sp.a];
+    if (s.b) sp.b = select_nodes(m, *s.b)[0];
+    sp.stiffness = s.stiffness;
+    sp.damping = s.damping;
+    const V other = sp.b >= 0 ? m.x0[sp.b] : sp.anchor;
+    sp.rest = (other - m.x0[sp.a]).norm();
+    sp.axial = sp.rest > merge_tol;
+    sp.offset0 = other - m.x0[sp.a];
+    m.springs.push_back(sp);
+  }
+  // Every free node needs mass.
+  for (std::size_t n = 0; n < m.nodes(); ++n) {
+    if (m.body[n] < 0 && !(m.mass[n] > 0))
+      throw CaseError(spec.file, 0, "parts", "node " + std::to_string(n) + " has no mass");
+    if (m.has_rotation[n] && m.body[n] < 0 && !(m.rot_inertia[n] > 0)) m.rot_inertia[n] = 1.0;  // unreachable
+  }
+  // Node -> element adjacency (fixed order: trusses then beams, by element id).
+  std::vector<std::vector<int>> adj(m.nodes());
+  for (std::size_t e = 0; e < m.trusses.size(); ++e)
+    for (int end = 0; end < 2; ++end) adj[m.trusses.nodes[e][end]].push_back(static_cast<int>(e) * 4 + end * 2 + 0);
+  for (std::size_t e = 0; e < m.beams.size(); ++e)
+    for (int end = 0; end < 2; ++end) adj[m.beams.nodes[e][end]].push_back(static_cast<int>(e) * 4 + end * 2 + 1);
+  m.adjacency_start.assign(1, 0);
+  for (const auto& a : adj) {
+    m.adjacency.insert(m.adjacency.end(), a.begin(), a.end());
+    m.adjacency_start.push_back(static_cast<int>(m.adjacency.size()));
+  }
+  return m;
+}
+
+template struct Model<2>;
+template struct Model<3>;
+template Model<2> build_model<2>(const CaseSpec&);
+template Model<3> build_model<3>(const CaseSpec&);
+template std::vector<int> select_nodes<2>(const Model<2>&, const NodeSelector&);
+template std::vector<int> select_nodes<3>(const Model<3>&, const NodeSelector&);
+
+}  // namespace wavestrike::fe

@@ -1,0 +1,707 @@
+#include "wavestrike/fe/solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "wavestrike/common/restart_file.hpp"
+#include "wavestrike/common/sim_clock.hpp"
+
+namespace wavestrike::fe {
+
+using common::SimClock;
+
+Real Energies::balance_error() const {
+  const Real imbalance = kinetic + internal + damping_work - external_work - initial;
+  const Real scale = std::max({std::abs(kinetic), std::abs(internal), std::abs(external_work), std::abs(initial),
+                               std::abs(damping_work)});
+  return scale > 1e-300 ? std::abs(imbalance) / scale : 0.0;
+}
+
+SolverFailure::SolverFailure(const std::string& what_kind, long long id_, double time_, const std::string& reason_)
+    : std::runtime_error(what_kind + " " + std::to_string(id_) + " at t = " + std::to_string(time_) + " s: " + reason_),
+      kind(what_kind),
+      id(id_),
+      time(time_),
+      reason(reason_) {}
+
+namespace {
+template <int D>
+Real cross2(const Vec<D>& a, const Vec<D>& b) {
+  return a[0] * b[1] - a[1] * b[0];
+}
+}  // namespace
+
+template <int D>
+Solver<D>::Solver(const CaseSpec& spec) : spec_(spec), model_(build_model<D>(spec)) {
+  body_force_prev_.assign(model_.bodies.size(), Model_::V::Zero());
+  body_torque_prev_.assign(model_.bodies.size(), Model_::W::Zero());
+  v_scratch_.assign(model_.nodes(), Model_::V::Zero());
+  w_scratch_.assign(model_.nodes(), Model_::W::Zero());
+  driven_.assign(model_.nodes(), 0u);
+  for (const auto& p : model_.prescribed) driven_[p.node] |= p.dofs;
+  update_slaved_nodes();
+  compute_forces(0.0);  // element lengths, stable steps
+  update_stable_step();
+  dt_initial_ = dt_stable_;
+  ke_half_ = kinetic_energy_half();
+  reset_energy_baseline();
+}
+
+template <int D>
+double Solver<D>::time() const {
+  return SimClock::seconds(ticks_);
+}
+
+template <int D>
+Real Solver<D>::kinetic_energy_half() const {
+  const auto& m = model_;
+  Real ke = 0;
+  for (std::size_t n = 0; n < m.nodes(); ++n) {
+    if (m.body[n] >= 0) continue;
+    ke += 0.5 * m.mass[n] * m.v[n].squaredNorm();
+    if (m.has_rotation[n]) ke += 0.5 * m.rot_inertia[n] * m.omega[n].squaredNorm();
+  }
+  for (const auto& b : m.bodies) ke += 0.5 * b.mass * b.v_cg.squaredNorm() + b.rotational_energy();
+  return ke;
+}
+
+template <int D>
+void Solver<D>::reset_energy_baseline() {
+  auto& e = energies_;
+  Real internal = 0, plastic = 0;
+  for (std::size_t i = 0; i < model_.trusses.size(); ++i) internal += model_.trusses.strain_energy[i];
+  for (std::size_t i = 0; i < model_.beams.size(); ++i) {
+    internal += model_.beams.strain_energy[i];
+    plastic += model_.beams.plastic_work[i];
+  }
+  for (const auto& s : model_.springs) internal += s.energy;
+  e.kinetic = ke_half_;
+  e.internal = internal;
+  e.plastic = plastic;
+  e.external_work = e.interface_work = e.damping_work = 0;
+  e.initial = e.kinetic + e.internal;
+  damping_acc_ = 0;
+  damper_baseline_ = 0;
+  for (const auto& s : model_.springs) damper_baseline_ += s.damper_work;
+}
+
+template <int D>
+void Solver<D>::update_slaved_nodes() {
+  auto& m = model_;
+  for (auto& b : m.bodies) {
+    const auto rot = b.rotation();
+    const auto w = b.angular_velocity();
+    for (std::size_t k = 0; k < b.nodes.size(); ++k) {
+      const int n = b.nodes[k];
+      const typename Model_::V r = rot * b.offsets[k];
+      m.x[n] = b.x_cg + r;
+      if constexpr (D == 2)
+        m.v[n] = b.v_cg + w[0] * Vec<2>(-r[1], r[0]);
+      else
+        m.v[n] = b.v_cg + w.cross(r);
+    }
+  }
+}
+
+template <int D>
+void Solver<D>::compute_forces(double t) {
+  auto& m = model_;
+  m.trusses.compute(m.x);
+  if constexpr (D == 2) m.beams.compute(m.x, m.rot);
+  // Gather element forces per node in the fixed adjacency order: the result does not depend on threads.
+  const long nn = static_cast<long>(m.nodes());
+#pragma omp parallel for schedule(static) if (nn > kParallelMin)
+  for (long n = 0; n < nn; ++n) {
+    typename Model_::V f = Model_::V::Zero();
+    typename Model_::W mo = Model_::W::Zero();
+    for (int k = m.adjacency_start[n]; k < m.adjacency_start[n + 1]; ++k) {
+      const int code = m.adjacency[k], e = code >> 2, end = (code >> 1) & 1, kind = code & 1;
+      if (kind == 0) {
+        f += end ? m.trusses.force_b[e] : typename Model_::V(-m.trusses.force_b[e]);
+      } else if constexpr (D == 2) {
+        const auto& fe = m.beams.force[e];
+        f += Vec<2>(fe[3 * end], fe[3 * end + 1]);
+        mo[0] += fe[3 * end + 2];
+      }
+    }
+    m.f_int[n] = f;
+    m.m_int[n] = mo;
+    m.f_ext[n] = m.mass[n] * m.gravity + m.f_interface[n];
+    m.m_ext[n].setZero();
+  }
+  // Discrete springs and dampers (few; serial). The damper uses the half-step velocity (explicit).
+  for (auto& s : m.springs) {
+    const auto xb = s.b >= 0 ? m.x[s.b] : s.anchor;
+    const typename Model_::V vb = s.b >= 0 ? m.v[s.b] : Model_::V::Zero();
+    const typename Model_::V d = xb - m.x[s.a];
+    typename Model_::V f;
+    if (s.axial) {
+      const Real l = d.norm();
+      const typename Model_::V e = d / l;
+      const Real fe = s.stiffness * (l - s.rest), fd = s.damping * (vb - m.v[s.a]).dot(e);
+      if (s.started) {
+        s.energy += 0.5 * (s.elastic_force + fe) * (l - s.length);
+        s.damper_work += 0.5 * (s.damper_force + fd) * (l - s.length);
+      }
+      s.length = l;
+      s.elastic_force = fe;
+      s.damper_force = fd;
+      f = (fe + fd) * e;
+    } else {
+      const typename Model_::V delta = d - s.offset0;
+      const typename Model_::V fe = s.stiffness * delta, fd = s.damping * (vb - m.v[s.a]);
+      if (s.started) {
+        s.energy += 0.5 * (s.elastic_vec + fe).dot(delta - s.delta);
+        s.damper_work += 0.5 * (s.damper_vec + fd).dot(delta - s.delta);
+      }
+      s.delta = delta;
+      s.elastic_vec = fe;
+      s.damper_vec = fd;
+      f = fe + fd;
+    }
+    s.started = true;
+    m.f_int[s.a] -= f;
+    if (s.b >= 0) m.f_int[s.b] += f;
+  }
+  for (const auto& l : m.loads) {
+    const Real scale = l.curve >= 0 ? m.curves[l.curve].at(t) : 1.0;
+    m.f_ext[l.node] += scale * l.force;
+    m.m_ext[l.node] += scale * l.moment;
+  }
+}
+
+template <int D>
+void Solver<D>::update_stable_step() {
+  const auto& m = model_;
+  Real dt = std::numeric_limits<Real>::infinity();
+  int elem = -1;
+  std::string kind = "max_step";
+  for (std::size_t e = 0; e < m.trusses.size(); ++e)
+    if (m.trusses.stable_dt[e] < dt) {
+      dt = m.trusses.stable_dt[e];
+      elem = static_cast<int>(e);
+      kind = "truss";
+    }
+  for (std::size_t e = 0; e < m.beams.size(); ++e)
+    if (m.beams.stable_dt[e] < dt) {
+      dt = m.beams.stable_dt[e];
+      elem = static_cast<int>(e);
+      kind = "beam";
+    }
+  auto node_mass = [&](int n) { return m.body[n] >= 0 ? m.bodies[m.body[n]].mass : m.mass[n]; };
+  for (std::size_t i = 0; i < m.springs.size(); ++i) {
+    const auto& s = m.springs[i];
+    const Real inv_m = 1.0 / node_mass(s.a) + (s.b >= 0 ? 1.0 / node_mass(s.b) : 0.0);
+    // spring: omega^2 = k (1/ma + 1/mb), critical step 2/omega; damper: c dt / m_eff <= 1
+    Real d = s.stiffness > 0 ? 2.0 / std::sqrt(s.stiffness * inv_m) : std::numeric_limits<Real>::infinity();
+    if (s.damping > 0) d = std::min(d, 1.0 / (s.damping * inv_m));
+    if (d < dt) {
+      dt = d;
+      elem = static_cast<int>(i);
+      kind = "spring";
+    }
+  }
+  dt *= spec_.safety_factor;
+  if (spec_.max_step && *spec_.max_step < dt) {
+    dt = *spec_.max_step;
+    kind = "max_step";
+    elem = -1;
+  }
+  dt_stable_ = dt;
+  dt_element_ = elem;
+  dt_kind_ = kind;
+}
+
+template <int D>
+Real Solver<D>::stable_time_step() const {
+  return dt_stable_;
+}
+
+template <int D>
+std::int64_t Solver<D>::stable_step_ticks() const {
+  if (!std::isfinite(dt_stable_))
+    throw SolverFailure("step", -1, time(), "no element limits the step: give time.max_step");
+  return std::max<std::int64_t>(1, SimClock::to_ticks_floor(dt_stable_));
+}
+
+template <int D>
+void Solver<D>::step_ticks(std::int64_t dt_ticks) {
+  auto& m = model_;
+  constexpr int R = Model_::R;
+  using V = typename Model_::V;
+  using W = typename Model_::W;
+  const double t = time();
+  const Real dt = SimClock::seconds(dt_ticks);
+  compute_forces(t);
+
+  // failure checks on the elements (NaN, collapsed)
+  for (std::size_t e = 0; e < m.trusses.size(); ++e)
+    if (!std::isfinite(m.trusses.axial_force[e])) throw SolverFailure("truss", e, t, "non-finite axial force");
+  for (std::size_t e = 0; e < m.beams.size(); ++e) {
+    if (!std::isfinite(m.beams.axial_force[e]) || !std::isfinite(m.beams.force[e][2]))
+      throw SolverFailure("beam", e, t, "non-finite internal force");
+    const auto& nd = m.beams.nodes[e];
+    if ((m.x[nd[1]] - m.x[nd[0]]).norm() < 1e-3 * m.beams.rest_length[e])
+      throw SolverFailure("beam", e, t, "element collapsed (length < 1e-3 of its rest length)");
+  }
+
+  const Real dt_avg = 0.5 * (dt_prev_ + dt);
+  const bool relaxing = phase_ == Phase::relaxation;
+  const Real c = relaxing ? damping_ : 0.0;
+  // damped central difference: m (v+ - v-) = dt (f - c m (v+ + v-)/2)
+  const Real d_minus = 1 - 0.5 * c * dt_avg, d_plus = 1 + 0.5 * c * dt_avg;
+  const double t_half = t + 0.5 * dt;
+  Real w_ext = 0, w_if = 0, w_damp = 0, ke_new = 0;
+
+  // ---- deformable nodes ----
+  for (std::size_t n = 0; n < m.nodes(); ++n) {
+    if (m.body[n] >= 0) continue;
+    const V f = m.f_ext[n] - m.f_int[n];
+    const V v_old = m.v[n];
+    const unsigned fx = m.fixed[n];
+    V v_new;
+    for (int k = 0; k < D; ++k)
+      v_new[k] = (fx >> k & 1u) ? 0.0 : (d_minus * v_old[k] + dt_avg * f[k] / m.mass[n]) / d_plus;
+    m.v[n] = v_new;
+    if (m.has_rotation[n]) {
+      const W mo = m.m_ext[n] - m.m_int[n];
+      const W w_old = m.omega[n];
+      w_scratch_[n] = w_old;
+      W w_new;
+      for (int k = 0; k < R; ++k)
+        w_new[k] = (fx >> (D + k) & 1u) ? 0.0 : (d_minus * w_old[k] + dt_avg * mo[k] / m.rot_inertia[n]) / d_plus;
+      m.omega[n] = w_new;
+    }
+    v_scratch_[n] = v_old;
+  }
+  for (const auto& p : m.prescribed) {
+    const Real scale = relaxing ? 0.0 : (p.curve >= 0 ? m.curves[p.curve].at(t_half) : 1.0);
+    for (int k = 0; k < D; ++k)
+      if (p.dofs >> k & 1u) m.v[p.node][k] = scale * p.velocity[k];
+  }
+  for (std::size_t n = 0; n < m.nodes(); ++n) {
+    if (m.body[n] >= 0) continue;
+    const V v_old = v_scratch_[n], v_new = m.v[n];
+    const V f = m.f_ext[n] - m.f_int[n];
+    const V v_bar = 0.5 * (v_old + v_new);
+    // reaction of the constrained (fixed or prescribed) dofs: what the support adds so that m dv/dt = f + R
+    const unsigned constrained = m.fixed[n] | driven_[n];
+    V reaction = V::Zero();
+    for (int k = 0; k < D; ++k) {
+      if (constrained >> k & 1u)
+        reaction[k] = m.mass[n] * (v_new[k] - v_old[k]) / dt_avg - f[k];
+      else
+        w_damp += c * m.mass[n] * v_bar[k] * v_bar[k] * dt_avg;
+    }
+    m.reaction[n] = reaction;
+    const V f_work = m.f_ext[n] + reaction;
+    // external work, trapezoidal over x^n - x^{n-1} = dt^{n-1/2} v^{n-1/2}
+    w_ext += 0.5 * (m.f_work_prev[n] + f_work).dot(dt_prev_ * v_old);
+    m.f_work_prev[n] = f_work;
+    w_if += m.f_interface[n].dot(v_bar) * dt_avg;
+    ke_new += 0.5 * m.mass[n] * v_new.squaredNorm();
+    if (m.has_rotation[n]) {
+      const W w_new = m.omega[n], w_old = w_scratch_[n];
+      const W mo = m.m_ext[n] - m.m_int[n];
+      const W w_bar = 0.5 * (w_old + w_new);
+      W mr = W::Zero();
+      for (int k = 0; k < R; ++k) {
+        if (m.fixed[n] >> (D + k) & 1u)
+          mr[k] = m.rot_inertia[n] * (w_new[k] - w_old[k]) / dt_avg - mo[k];
+        else
+          w_damp += c * m.rot_inertia[n] * w_bar[k] * w_bar[k] * dt_avg;
+      }
+      const W m_work = m.m_ext[n] + mr;
+      w_ext += 0.5 * (m.m_work_prev[n] + m_work).dot(dt_prev_ * w_old);
+      m.m_work_prev[n] = m_work;
+      ke_new += 0.5 * m.rot_inertia[n] * w_new.squaredNorm();
+    }
+  }
+
+  // ---- rigid bodies ----
+  for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
+    auto& b = m.bodies[bi];
+    V f_ext = b.mass * m.gravity, f = f_ext;
+    W tau_ext = W::Zero(), tau = W::Zero();
+    for (int n : b.nodes) {
+      const V r = m.x[n] - b.x_cg;
+      const V fe = m.f_ext[n], fi = m.f_ext[n] - m.f_int[n];
+      f_ext += fe;
+      f += fi;
+      if constexpr (D == 2) {
+        tau_ext[0] += cross2<2>(r, fe);
+        tau[0] += cross2<2>(r, fi);
+      } else {
+        tau_ext += r.cross(fe);
+        tau += r.cross(fi);
+      }
+      w_if += m.f_interface[n].dot(m.v[n]) * dt_avg;  // slaved-node velocity at n-1/2 (rigid motion)
+    }
+    const unsigned fx = b.fixed_always | (relaxing ? b.fixed_relaxation : 0u);
+    const V v_old = b.v_cg;
+    const W l_old = b.angular_momentum, w_old = b.angular_velocity();
+    V v_new;
+    for (int k = 0; k < D; ++k) {
+      if (b.prescribed)
+        v_new[k] = relaxing ? 0.0
+                            : b.prescribed_velocity[k] *
+                                  (b.prescribed_curve >= 0 ? m.curves[b.prescribed_curve].at(t_half) : 1.0);
+      else if (fx >> k & 1u)
+        v_new[k] = 0.0;
+      else
+        v_new[k] = (d_minus * v_old[k] + dt_avg * f[k] / b.mass) / d_plus;
+    }
+    b.v_cg = v_new;
+    const unsigned rot_bits = b.prescribed ? ((1u << R) - 1u) : (fx >> D);
+    b.angular_momentum = (d_minus * l_old + dt_avg * tau) / d_plus;
+    if (rot_bits) {
+      W w = b.angular_velocity();
+      for (int k = 0; k < R; ++k)
+        if (rot_bits >> k & 1u) w[k] = 0;
+      b.set_angular_velocity(w);
+    }
+    const W w_new = b.angular_velocity();
+    const V v_bar = 0.5 * (v_old + v_new);
+    const W w_bar = 0.5 * (w_old + w_new);
+    V reaction = b.mass * (v_new - v_old) / dt_avg - f + c * b.mass * v_bar;
+    for (int k = 0; k < D; ++k)
+      if (!(b.prescribed || (fx >> k & 1u))) reaction[k] = 0;
+    W torque_reaction = W::Zero();
+    if (rot_bits) torque_reaction = (b.angular_momentum - l_old) / dt_avg - tau + c * 0.5 * (l_old + b.angular_momentum);
+    const V f_work = f_ext + reaction;
+    const W tau_work = tau_ext + torque_reaction;
+    w_ext += 0.5 * (body_force_prev_[bi] + f_work).dot(dt_prev_ * v_old);
+    w_ext += 0.5 * (body_torque_prev_[bi] + tau_work).dot(dt_prev_ * w_old);
+    body_force_prev_[bi] = f_work;
+    body_torque_prev_[bi] = tau_work;
+    for (int k = 0; k < D; ++k)
+      if (!(b.prescribed || (fx >> k & 1u))) w_damp += c * b.mass * v_bar[k] * v_bar[k] * dt_avg;
+    if (!rot_bits) w_damp += c * w_bar.dot(0.5 * (l_old + b.angular_momentum)) * dt_avg;
+    ke_new += 0.5 * b.mass * v_new.squaredNorm() + b.rotational_energy();
+  }
+
+  // ---- energies at t^n ----
+  Real internal = 0, plastic = 0, damper = 0;
+  for (std::size_t i = 0; i < m.trusses.size(); ++i) internal += m.trusses.strain_energy[i];
+  for (std::size_t i = 0; i < m.beams.size(); ++i) {
+    internal += m.beams.strain_energy[i];
+    plastic += m.beams.plastic_work[i];
+  }
+  for (const auto& s : m.springs) {
+    internal += s.energy;
+    damper += s.damper_work;
+  }
+  energies_.kinetic = 0.5 * (ke_half_ + ke_new);  // KE^n from the two half steps (leapfrog identity)
+  energies_.internal = internal;
+  energies_.plastic = plastic;
+  energies_.external_work += w_ext;
+  energies_.interface_work += w_if;
+  damping_acc_ += w_damp;
+  energies_.damping_work = damping_acc_ + damper - damper_baseline_;
+  ke_half_ = ke_new;
+
+  // ---- drift ----
+  for (std::size_t n = 0; n < m.nodes(); ++n) {
+    if (m.body[n] >= 0) continue;
+    m.x[n] += dt * m.v[n];
+    if (m.has_rotation[n]) m.rot[n] += dt * m.omega[n];
+  }
+  for (auto& b : m.bodies) {
+    b.x_cg += dt * b.v_cg;
+    b.drift_rotation(dt);
+  }
+  update_slaved_nodes();
+  for (std::size_t n = 0; n < m.nodes(); ++n)
+    if (!m.x[n].allFinite()) {
+      int elem = -1;
+      if (m.adjacency_start[n + 1] > m.adjacency_start[n]) elem = m.adjacency[m.adjacency_start[n]] >> 2;
+      throw SolverFailure("node", static_cast<long long>(n), t,
+                          "non-finite position (first attached element " + std::to_string(elem) + ")");
+    }
+  for (std::size_t bi = 0; bi < m.bodies.size(); ++bi)
+    if (!m.bodies[bi].x_cg.allFinite() || !m.bodies[bi].angular_momentum.allFinite())
+      throw SolverFailure("body", static_cast<long long>(bi), t, "non-finite rigid-body state");
+
+  ticks_ += dt_ticks;
+  ++steps_;
+  element_steps_ += static_cast<std::int64_t>(m.elements());
+  dt_prev_ = dt;
+  update_stable_step();
+  if (dt_stable_ < spec_.min_step_ratio * dt_initial_)
+    throw SolverFailure(dt_kind_, dt_element_, time(),
+                        "the stable step collapsed to " + std::to_string(dt_stable_) + " s (initial " +
+                            std::to_string(dt_initial_) + " s)");
+}
+
+template <int D>
+void Solver<D>::positions(std::vector<Real>& out) const {
+  out.resize(model_.interface_nodes.size() * D);
+  for (std::size_t i = 0; i < model_.interface_nodes.size(); ++i)
+    for (int k = 0; k < D; ++k) out[i * D + k] = model_.x[model_.interface_nodes[i]][k];
+}
+
+template <int D>
+void Solver<D>::velocities(std::vector<Real>& out) const {
+  out.resize(model_.interface_nodes.size() * D);
+  for (std::size_t i = 0; i < model_.interface_nodes.size(); ++i)
+    for (int k = 0; k < D; ++k) out[i * D + k] = model_.v[model_.interface_nodes[i]][k];
+}
+
+template <int D>
+void Solver<D>::set_interface_forces(const std::vector<Real>& forces) {
+  const auto& ids = model_.interface_nodes;
+  if (forces.size() != ids.size() * D)
+    throw std::invalid_argument("set_interface_forces: expected " + std::to_string(ids.size() * D) +
+                                " values (D per interface node), got " + std::to_string(forces.size()));
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    for (int k = 0; k < D; ++k) model_.f_interface[ids[i]][k] = forces[i * D + k];
+}
+
+template <int D>
+void Solver<D>::advance(Real dt_sub, std::int64_t n_sub) {
+  const std::int64_t ticks = SimClock::to_ticks_floor(dt_sub);
+  if (ticks <= 0 || n_sub < 0) throw std::invalid_argument("advance: dt_sub must be >= 1e-12 s and n_sub >= 0");
+  for (std::int64_t i = 0; i < n_sub; ++i) {
+    // the caller's sub-step must not exceed the critical step (stable step without the safety factor)
+    if (SimClock::seconds(ticks) > dt_stable_ / spec_.safety_factor * (1 + 1e-12))
+      throw SolverFailure("step", dt_element_, time(),
+                          "sub-step " + std::to_string(dt_sub) + " s exceeds the critical step " +
+                              std::to_string(dt_stable_ / spec_.safety_factor) + " s");
+    step_ticks(ticks);
+  }
+}
+
+template <int D>
+void Solver<D>::set_phase(Phase phase, Real damping) {
+  phase_ = phase;
+  damping_ = phase == Phase::relaxation ? damping : 0.0;
+}
+
+template <int D>
+void Solver<D>::apply_initial_velocities() {
+  for (std::size_t bi = 0; bi < model_.bodies.size(); ++bi) {
+    const auto& p = *std::find_if(spec_.parts.begin(), spec_.parts.end(),
+                                  [&](const PartSpec& s) { return s.name == model_.bodies[bi].name; });
+    auto& b = model_.bodies[bi];
+    for (int k = 0; k < D; ++k) b.v_cg[k] = p.velocity[k];
+    typename Model_::W w;
+    if constexpr (D == 2)
+      w[0] = p.angular_velocity[2];
+    else
+      w = Eigen::Vector3d(p.angular_velocity[0], p.angular_velocity[1], p.angular_velocity[2]);
+    b.set_angular_velocity(w);
+  }
+}
+
+template <int D>
+void Solver<D>::end_relaxation() {
+  auto& m = model_;
+  for (std::size_t n = 0; n < m.nodes(); ++n) {
+    m.v[n].setZero();
+    m.omega[n].setZero();
+    m.f_work_prev[n].setZero();
+    m.m_work_prev[n].setZero();
+  }
+  for (auto& b : m.bodies) {
+    b.v_cg.setZero();
+    b.angular_momentum.setZero();
+  }
+  for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
+    body_force_prev_[bi].setZero();
+    body_torque_prev_[bi].setZero();
+  }
+  apply_initial_velocities();
+  update_slaved_nodes();
+  set_phase(Phase::transient);
+  ticks_ = 0;
+  dt_prev_ = 0;
+  ke_half_ = kinetic_energy_half();
+  reset_energy_baseline();
+}
+
+template <int D>
+RelaxationResult Solver<D>::relax(const RelaxationSpec& spec,
+                                  const std::function<void(double, std::int64_t, Real)>& on_step) {
+  RelaxationResult r;
+  set_phase(Phase::relaxation, spec.damping);
+  ticks_ = 0;
+  int below = 0;
+  const std::int64_t max_ticks = SimClock::to_ticks_floor(spec.max_time);
+  while (ticks_ < max_ticks) {
+    step_ticks(std::min(stable_step_ticks(), max_ticks - ticks_));
+    ++r.steps;
+    const Real ke = energies_.kinetic;
+    r.peak_kinetic = std::max(r.peak_kinetic, ke);
+    below = (ke <= spec.tolerance * r.peak_kinetic) ? below + 1 : 0;
+    if (on_step) on_step(time(), r.steps, ke);
+    if (below >= spec.hold_steps && time() >= spec.min_time) {
+      r.converged = true;
+      break;
+    }
+  }
+  r.pseudo_time = time();
+  r.final_kinetic = energies_.kinetic;
+  end_relaxation();
+  return r;
+}
+
+template <int D>
+void Solver<D>::write_restart(const std::string& path) const {
+  const auto& m = model_;
+  common::RestartData d;
+  auto flat = [](const auto& vecs) {
+    std::vector<double> out;
+    for (const auto& v : vecs)
+      for (int k = 0; k < v.size(); ++k) out.push_back(v[k]);
+    return out;
+  };
+  d.texts["case"] = spec_.name;
+  d.texts["program"] = "wavestrike-fe";
+  d.integers["dimension"] = {D};
+  d.integers["counts"] = {static_cast<std::int64_t>(m.nodes()), static_cast<std::int64_t>(m.trusses.size()),
+                          static_cast<std::int64_t>(m.beams.size()), static_cast<std::int64_t>(m.bodies.size()),
+                          static_cast<std::int64_t>(m.springs.size())};
+  d.integers["clock"] = {ticks_, steps_, element_steps_, phase_ == Phase::relaxation ? 1 : 0};
+  d.reals["scalars"] = {dt_prev_, ke_half_, damping_, energies_.kinetic, energies_.internal, energies_.plastic,
+                        energies_.hourglass, energies_.external_work, energies_.interface_work,
+                        energies_.damping_work, energies_.initial, dt_initial_, damping_acc_, damper_baseline_};
+  d.reals["x"] = flat(m.x);
+  d.reals["v"] = flat(m.v);
+  d.reals["rot"] = flat(m.rot);
+  d.reals["omega"] = flat(m.omega);
+  d.reals["f_work_prev"] = flat(m.f_work_prev);
+  d.reals["m_work_prev"] = flat(m.m_work_prev);
+  d.reals["f_interface"] = flat(m.f_interface);
+  d.reals["truss"] = {};
+  for (std::size_t e = 0; e < m.trusses.size(); ++e)
+    for (double v : {m.trusses.length[e], m.trusses.axial_force[e], m.trusses.strain_energy[e]})
+      d.reals["truss"].push_back(v);
+  d.reals["beam"] = {};
+  for (std::size_t e = 0; e < m.beams.size(); ++e)
+    for (double v : {m.beams.chord_rotation[e], m.beams.strain_energy[e], m.beams.plastic_work[e]})
+      d.reals["beam"].push_back(v);
+  d.reals["beam_fibre"] = {};
+  for (const auto* a : {&m.beams.fibre_stress, &m.beams.fibre_strain, &m.beams.fibre_plastic, &m.beams.fibre_eps_bar})
+    d.reals["beam_fibre"].insert(d.reals["beam_fibre"].end(), a->begin(), a->end());
+  d.reals["body"] = {};
+  for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
+    const auto& b = m.bodies[bi];
+    auto& o = d.reals["body"];
+    for (int k = 0; k < D; ++k) o.push_back(b.x_cg[k]);
+    for (int k = 0; k < D; ++k) o.push_back(b.v_cg[k]);
+    o.push_back(b.angle);
+    for (double q : {b.orientation.w(), b.orientation.x(), b.orientation.y(), b.orientation.z()}) o.push_back(q);
+    for (int k = 0; k < Model_::R; ++k) o.push_back(b.angular_momentum[k]);
+    for (int k = 0; k < D; ++k) o.push_back(body_force_prev_[bi][k]);
+    for (int k = 0; k < Model_::R; ++k) o.push_back(body_torque_prev_[bi][k]);
+  }
+  d.reals["spring"] = {};
+  for (const auto& s : m.springs) {
+    auto& o = d.reals["spring"];
+    for (double v : {s.length, s.elastic_force, s.damper_force, s.energy, s.damper_work, s.started ? 1.0 : 0.0})
+      o.push_back(v);
+    for (int k = 0; k < D; ++k) o.push_back(s.elastic_vec[k]);
+    for (int k = 0; k < D; ++k) o.push_back(s.damper_vec[k]);
+    for (int k = 0; k < D; ++k) o.push_back(s.delta[k]);
+  }
+  d.write(path);
+}
+
+template <int D>
+void Solver<D>::read_restart(const std::string& path) {
+  auto& m = model_;
+  const auto d = common::RestartData::read(path);
+  auto fail = [&](const std::string& why) { throw std::runtime_error(path + ": " + why); };
+  if (d.text("program") != "wavestrike-fe") fail("not a wavestrike-fe restart file");
+  if (d.integer_array("dimension").at(0) != D) fail("written by a " + std::to_string(d.integer_array("dimension")[0]) + "D case");
+  const std::vector<std::int64_t> counts{static_cast<std::int64_t>(m.nodes()), static_cast<std::int64_t>(m.trusses.size()),
+                                         static_cast<std::int64_t>(m.beams.size()), static_cast<std::int64_t>(m.bodies.size()),
+                                         static_cast<std::int64_t>(m.springs.size())};
+  if (d.integer_array("counts") != counts)
+    fail("its mesh (nodes, trusses, beams, bodies, springs) does not match this case '" + spec_.name +
+         "' (restart written for case '" + d.text("case") + "')");
+  const auto& clock = d.integer_array("clock");
+  ticks_ = clock.at(0);
+  steps_ = clock.at(1);
+  element_steps_ = clock.at(2);
+  const auto& sc = d.real_array("scalars");
+  dt_prev_ = sc.at(0);
+  ke_half_ = sc.at(1);
+  set_phase(clock.at(3) ? Phase::relaxation : Phase::transient, sc.at(2));
+  energies_.kinetic = sc.at(3);
+  energies_.internal = sc.at(4);
+  energies_.plastic = sc.at(5);
+  energies_.hourglass = sc.at(6);
+  energies_.external_work = sc.at(7);
+  energies_.interface_work = sc.at(8);
+  energies_.damping_work = sc.at(9);
+  energies_.initial = sc.at(10);
+  dt_initial_ = sc.at(11);
+  damping_acc_ = sc.at(12);
+  damper_baseline_ = sc.at(13);
+  auto unflat = [&](const std::string& name, auto& vecs) {
+    const auto& a = d.real_array(name);
+    std::size_t i = 0;
+    for (auto& v : vecs)
+      for (int k = 0; k < v.size(); ++k) v[k] = a.at(i++);
+    if (i != a.size()) fail("array '" + name + "' has the wrong size");
+  };
+  unflat("x", m.x);
+  unflat("v", m.v);
+  unflat("rot", m.rot);
+  unflat("omega", m.omega);
+  unflat("f_work_prev", m.f_work_prev);
+  unflat("m_work_prev", m.m_work_prev);
+  unflat("f_interface", m.f_interface);
+  const auto& tr = d.real_array("truss");
+  for (std::size_t e = 0; e < m.trusses.size(); ++e) {
+    m.trusses.length[e] = tr.at(3 * e);
+    m.trusses.axial_force[e] = tr.at(3 * e + 1);
+    m.trusses.strain_energy[e] = tr.at(3 * e + 2);
+  }
+  const auto& be = d.real_array("beam");
+  for (std::size_t e = 0; e < m.beams.size(); ++e) {
+    m.beams.chord_rotation[e] = be.at(3 * e);
+    m.beams.strain_energy[e] = be.at(3 * e + 1);
+    m.beams.plastic_work[e] = be.at(3 * e + 2);
+  }
+  const auto& bf = d.real_array("beam_fibre");
+  std::size_t i = 0;
+  for (auto* a : {&m.beams.fibre_stress, &m.beams.fibre_strain, &m.beams.fibre_plastic, &m.beams.fibre_eps_bar})
+    for (auto& v : *a) v = bf.at(i++);
+  const auto& bo = d.real_array("body");
+  i = 0;
+  for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
+    auto& b = m.bodies[bi];
+    for (int k = 0; k < D; ++k) b.x_cg[k] = bo.at(i++);
+    for (int k = 0; k < D; ++k) b.v_cg[k] = bo.at(i++);
+    b.angle = bo.at(i++);
+    const double qw = bo.at(i), qx = bo.at(i + 1), qy = bo.at(i + 2), qz = bo.at(i + 3);
+    i += 4;
+    b.orientation = Eigen::Quaterniond(qw, qx, qy, qz);
+    for (int k = 0; k < Model_::R; ++k) b.angular_momentum[k] = bo.at(i++);
+    for (int k = 0; k < D; ++k) body_force_prev_[bi][k] = bo.at(i++);
+    for (int k = 0; k < Model_::R; ++k) body_torque_prev_[bi][k] = bo.at(i++);
+  }
+  const auto& sp = d.real_array("spring");
+  i = 0;
+  for (auto& s : m.springs) {
+    s.length = sp.at(i++);
+    s.elastic_force = sp.at(i++);
+    s.damper_force = sp.at(i++);
+    s.energy = sp.at(i++);
+    s.damper_work = sp.at(i++);
+    s.started = sp.at(i++) != 0;
+    for (int k = 0; k < D; ++k) s.elastic_vec[k] = sp.at(i++);
+    for (int k = 0; k < D; ++k) s.damper_vec[k] = sp.at(i++);
+    for (int k = 0; k < D; ++k) s.delta[k] = sp.at(i++);
+  }
+  update_slaved_nodes();
+  update_stable_step();
+}
+
+template class Solver<2>;
+template class Solver<3>;
+
+}  // namespace wavestrike::fe
