@@ -236,7 +236,7 @@ std::vector<int> select_nodes(const Model<D>& m, const NodeSelector& s) {
         best = static_cast<int>(i);
       }
     }
-    if (best < 0 || best_d > tol)
+    if (best < 0 || (best_d > tol && !s.nearest))
       fail_at(s, "no node at this point (nearest is " + std::to_string(best_d) + " m away; tolerance " +
                      std::to_string(tol) + " m)");
     out.push_back(best);
@@ -368,9 +368,57 @@ Model<D> build_model(const CaseSpec& spec) {
     const V a = to_vec<D>(p.line.from), b = to_vec<D>(p.line.to);
     const int ne = p.line.elements;
     const bool beam = p.kind == PartSpec::Kind::beam;
+    // Node positions: on the chord, or -- for a cable longer than its chord -- on a parabola sagging along
+    // gravity with equal arc-length spacing, so that every element starts at its rest length (stress free)
+    // instead of slack on the chord, which would fall and snap taut during relaxation.
+    std::vector<V> where(ne + 1);
+    for (int k = 0; k <= ne; ++k) where[k] = a + (b - a) * (Real(k) / ne);
+    const Real chord = (b - a).norm();
+    if (!beam && p.line.length && *p.line.length > chord * (1 + 1e-9)) {
+      const V e = (b - a) / chord;
+      V down = m.gravity - m.gravity.dot(e) * e;
+      if (down.norm() > 1e-12 * std::max(m.gravity.norm(), Real(1e-300))) {
+        down.normalize();
+        const int fine = 200 * ne;
+        auto curve = [&](Real h, std::vector<V>& pts, std::vector<Real>& arc) {
+          pts.resize(fine + 1);
+          arc.assign(fine + 1, 0.0);
+          for (int i = 0; i <= fine; ++i) {
+            const Real xi = Real(i) / fine;
+            pts[i] = a + (b - a) * xi + down * (4 * h * xi * (1 - xi));
+            if (i) arc[i] = arc[i - 1] + (pts[i] - pts[i - 1]).norm();
+          }
+        };
+        std::vector<V> pts;
+        std::vector<Real> arc;
+        // equal arc-length nodes on the parabola of sag h; h such that the polyline of the element chords
+        // is exactly the unstretched length (every element starts at zero strain, not slightly slack)
+        auto place = [&](Real h) {
+          curve(h, pts, arc);
+          int i = 0;
+          Real total = 0;
+          for (int k = 1; k <= ne; ++k) {
+            if (k < ne) {
+              const Real target = arc.back() * k / ne;
+              while (arc[i + 1] < target) ++i;
+              const Real w = (target - arc[i]) / (arc[i + 1] - arc[i]);
+              where[k] = pts[i] + w * (pts[i + 1] - pts[i]);
+            }
+            total += (where[k] - where[k - 1]).norm();
+          }
+          return total;
+        };
+        Real lo = 0, hi = *p.line.length;
+        for (int it = 0; it < 100; ++it) {
+          const Real h = 0.5 * (lo + hi);
+          (place(h) < *p.line.length ? lo : hi) = h;
+        }
+        place(0.5 * (lo + hi));
+      }
+    }
     std::vector<int> ids;
     for (int k = 0; k <= ne; ++k) {
-      const V pt = a + (b - a) * (Real(k) / ne);
+      const V pt = where[k];
       int id = (k == 0 || k == ne) ? find_existing(pt) : -1;
       if (id < 0) id = m.add_node(pt, part_id, beam);
       if (beam) m.has_rotation[id] = 1;
@@ -380,8 +428,8 @@ Model<D> build_model(const CaseSpec& spec) {
       const Real rest = (p.line.length ? *p.line.length : (b - a).norm()) / ne;
       const Real rho_a = mat.density * p.area;
       for (int k = 0; k < ne; ++k) {
-        m.trusses.add(ids[k], ids[k + 1], rest, mat.youngs_modulus * p.area, rho_a, mat.density, p.tension_only,
-                      part_id);
+        m.trusses.add(ids[k], ids[k + 1], rest, mat.youngs_modulus * p.area, rho_a, p.tension_only,
+                      p.axial_damping, part_id);
         for (int end = 0; end < 2; ++end) m.mass[ids[k + end]] += 0.5 * rho_a * rest;
       }
     } else if constexpr (D == 2) {

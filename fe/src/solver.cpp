@@ -39,6 +39,10 @@ Solver<D>::Solver(const CaseSpec& spec) : spec_(spec), model_(build_model<D>(spe
   v_scratch_.assign(model_.nodes(), Model_::V::Zero());
   w_scratch_.assign(model_.nodes(), Model_::W::Zero());
   driven_.assign(model_.nodes(), 0u);
+  damp_prev_.assign(model_.nodes(), Model_::V::Zero());
+  damp_rot_prev_.assign(model_.nodes(), Model_::W::Zero());
+  body_damp_prev_.assign(model_.bodies.size(), Model_::V::Zero());
+  body_damp_rot_prev_.assign(model_.bodies.size(), Model_::W::Zero());
   for (const auto& p : model_.prescribed) driven_[p.node] |= p.dofs;
   update_slaved_nodes();
   compute_forces(0.0);  // element lengths, stable steps
@@ -84,6 +88,7 @@ void Solver<D>::reset_energy_baseline() {
   damping_acc_ = 0;
   damper_baseline_ = 0;
   for (const auto& s : model_.springs) damper_baseline_ += s.damper_work;
+  for (std::size_t i = 0; i < model_.trusses.size(); ++i) damper_baseline_ += model_.trusses.damper_work[i];
 }
 
 template <int D>
@@ -107,7 +112,7 @@ void Solver<D>::update_slaved_nodes() {
 template <int D>
 void Solver<D>::compute_forces(double t) {
   auto& m = model_;
-  m.trusses.compute(m.x);
+  m.trusses.compute(m.x, m.v);
   if constexpr (D == 2) m.beams.compute(m.x, m.rot);
   // Gather element forces per node in the fixed adjacency order: the result does not depend on threads.
   const long nn = static_cast<long>(m.nodes());
@@ -252,7 +257,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // damped central difference: m (v+ - v-) = dt (f - c m (v+ + v-)/2)
   const Real d_minus = 1 - 0.5 * c * dt_avg, d_plus = 1 + 0.5 * c * dt_avg;
   const double t_half = t + 0.5 * dt;
-  Real w_ext = 0, w_if = 0, w_damp = 0, ke_new = 0;
+  Real w_ext = 0, w_if = 0, w_damp = 0, ke_new = 0, ke_cross = 0;
 
   // ---- deformable nodes ----
   for (std::size_t n = 0; n < m.nodes(); ++n) {
@@ -287,13 +292,17 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     const V v_bar = 0.5 * (v_old + v_new);
     // reaction of the constrained (fixed or prescribed) dofs: what the support adds so that m dv/dt = f + R
     const unsigned constrained = m.fixed[n] | driven_[n];
-    V reaction = V::Zero();
+    V reaction = V::Zero(), damp = V::Zero();
     for (int k = 0; k < D; ++k) {
       if (constrained >> k & 1u)
         reaction[k] = m.mass[n] * (v_new[k] - v_old[k]) / dt_avg - f[k];
       else
-        w_damp += c * m.mass[n] * v_bar[k] * v_bar[k] * dt_avg;
+        damp[k] = c * m.mass[n] * v_bar[k];
     }
+    // dissipated by the relaxation damping force c m v_bar, booked like the external work (trapezoidal over
+    // x^n - x^{n-1}), which is what the central difference's energy identity asks for
+    w_damp += 0.5 * (damp_prev_[n] + damp).dot(dt_prev_ * v_old);
+    damp_prev_[n] = damp;
     m.reaction[n] = reaction;
     const V f_work = m.f_ext[n] + reaction;
     // external work, trapezoidal over x^n - x^{n-1} = dt^{n-1/2} v^{n-1/2}
@@ -301,21 +310,25 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     m.f_work_prev[n] = f_work;
     w_if += m.f_interface[n].dot(v_bar) * dt_avg;
     ke_new += 0.5 * m.mass[n] * v_new.squaredNorm();
+    ke_cross += 0.5 * m.mass[n] * v_new.dot(v_old);
     if (m.has_rotation[n]) {
       const W w_new = m.omega[n], w_old = w_scratch_[n];
       const W mo = m.m_ext[n] - m.m_int[n];
       const W w_bar = 0.5 * (w_old + w_new);
-      W mr = W::Zero();
+      W mr = W::Zero(), damp_r = W::Zero();
       for (int k = 0; k < R; ++k) {
         if (m.fixed[n] >> (D + k) & 1u)
           mr[k] = m.rot_inertia[n] * (w_new[k] - w_old[k]) / dt_avg - mo[k];
         else
-          w_damp += c * m.rot_inertia[n] * w_bar[k] * w_bar[k] * dt_avg;
+          damp_r[k] = c * m.rot_inertia[n] * w_bar[k];
       }
+      w_damp += 0.5 * (damp_rot_prev_[n] + damp_r).dot(dt_prev_ * w_old);
+      damp_rot_prev_[n] = damp_r;
       const W m_work = m.m_ext[n] + mr;
       w_ext += 0.5 * (m.m_work_prev[n] + m_work).dot(dt_prev_ * w_old);
       m.m_work_prev[n] = m_work;
       ke_new += 0.5 * m.rot_inertia[n] * w_new.squaredNorm();
+      ke_cross += 0.5 * m.rot_inertia[n] * w_new.dot(w_old);
     }
   }
 
@@ -375,10 +388,18 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     w_ext += 0.5 * (body_torque_prev_[bi] + tau_work).dot(dt_prev_ * w_old);
     body_force_prev_[bi] = f_work;
     body_torque_prev_[bi] = tau_work;
+    V damp = V::Zero();
     for (int k = 0; k < D; ++k)
-      if (!(b.prescribed || (fx >> k & 1u))) w_damp += c * b.mass * v_bar[k] * v_bar[k] * dt_avg;
-    if (!rot_bits) w_damp += c * w_bar.dot(0.5 * (l_old + b.angular_momentum)) * dt_avg;
-    ke_new += 0.5 * b.mass * v_new.squaredNorm() + b.rotational_energy();
+      if (!(b.prescribed || (fx >> k & 1u))) damp[k] = c * b.mass * v_bar[k];
+    const W damp_r = rot_bits ? W::Zero() : W(c * 0.5 * (l_old + b.angular_momentum));
+    w_damp += 0.5 * (body_damp_prev_[bi] + damp).dot(dt_prev_ * v_old);
+    w_damp += 0.5 * (body_damp_rot_prev_[bi] + damp_r).dot(dt_prev_ * w_old);
+    body_damp_prev_[bi] = damp;
+    body_damp_rot_prev_[bi] = damp_r;
+    (void)w_bar;
+    const Real rot_new = b.rotational_energy();
+    ke_new += 0.5 * b.mass * v_new.squaredNorm() + rot_new;
+    ke_cross += 0.5 * b.mass * v_new.dot(v_old) + 0.5 * w_old.dot(b.angular_momentum);
   }
 
   // ---- energies at t^n ----
@@ -392,7 +413,11 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     internal += s.energy;
     damper += s.damper_work;
   }
-  energies_.kinetic = 0.5 * (ke_half_ + ke_new);  // KE^n from the two half steps (leapfrog identity)
+  for (std::size_t i = 0; i < m.trusses.size(); ++i) damper += m.trusses.damper_work[i];
+  // KE^n = 1/2 v^{n-1/2} M v^{n+1/2}: with U(x^n) this is the energy the central difference conserves
+  // exactly for a linear system (the modified energy of the Stormer-Verlet scheme), so the balance measures
+  // the elements' and loads' errors rather than the O(dt^2) oscillation of 1/2 M v^2.
+  energies_.kinetic = ke_cross;
   energies_.internal = internal;
   energies_.plastic = plastic;
   energies_.external_work += w_ext;
@@ -510,6 +535,12 @@ void Solver<D>::end_relaxation() {
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     body_force_prev_[bi].setZero();
     body_torque_prev_[bi].setZero();
+    body_damp_prev_[bi].setZero();
+    body_damp_rot_prev_[bi].setZero();
+  }
+  for (std::size_t n = 0; n < m.nodes(); ++n) {
+    damp_prev_[n].setZero();
+    damp_rot_prev_[n].setZero();
   }
   apply_initial_velocities();
   update_slaved_nodes();
@@ -575,7 +606,8 @@ void Solver<D>::write_restart(const std::string& path) const {
   d.reals["f_interface"] = flat(m.f_interface);
   d.reals["truss"] = {};
   for (std::size_t e = 0; e < m.trusses.size(); ++e)
-    for (double v : {m.trusses.length[e], m.trusses.axial_force[e], m.trusses.strain_energy[e]})
+    for (double v : {m.trusses.length[e], m.trusses.axial_force[e], m.trusses.strain_energy[e],
+                     m.trusses.damper_force[e], m.trusses.damper_work[e]})
       d.reals["truss"].push_back(v);
   d.reals["beam"] = {};
   for (std::size_t e = 0; e < m.beams.size(); ++e)
@@ -656,9 +688,11 @@ void Solver<D>::read_restart(const std::string& path) {
   unflat("f_interface", m.f_interface);
   const auto& tr = d.real_array("truss");
   for (std::size_t e = 0; e < m.trusses.size(); ++e) {
-    m.trusses.length[e] = tr.at(3 * e);
-    m.trusses.axial_force[e] = tr.at(3 * e + 1);
-    m.trusses.strain_energy[e] = tr.at(3 * e + 2);
+    m.trusses.length[e] = tr.at(5 * e);
+    m.trusses.axial_force[e] = tr.at(5 * e + 1);
+    m.trusses.strain_energy[e] = tr.at(5 * e + 2);
+    m.trusses.damper_force[e] = tr.at(5 * e + 3);
+    m.trusses.damper_work[e] = tr.at(5 * e + 4);
   }
   const auto& be = d.real_array("beam");
   for (std::size_t e = 0; e < m.beams.size(); ++e) {

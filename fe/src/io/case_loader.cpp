@@ -267,11 +267,12 @@ PartSpec part(const CaseNode& n, int dim) {
     p.contact = n.boolean_or("contact", true);
   } else if (type == "cable") {
     p.kind = PartSpec::Kind::cable;
-    n.allow_keys({"name", "type", "material", "line", "area", "tension_only"});
+    n.allow_keys({"name", "type", "material", "line", "area", "tension_only", "axial_damping"});
     p.material = n.text("material");
     p.line = line_mesh(n.map("line"), dim);
     p.area = n.real("area", Bounds::positive());
     p.tension_only = n.boolean_or("tension_only", true);
+    p.axial_damping = n.real_or("axial_damping", 0.05, Bounds::closed(0.0, 1.0));
     p.contact = false;  // DESIGN.md: cable nodes are never sent to the water
   } else {
     if (dim != 2) n.fail("type", "beams are 2D elements (allowed in 3D: rigid, cable)");
@@ -301,8 +302,9 @@ ProbeSpec probe(const CaseNode& n, int dim) {
     n.allow_keys({"name", "node", "quantity", "component"});
     p.kind = ProbeSpec::Kind::node;
     const auto s = n.map("node");
-    s.allow_keys({"at"});
+    s.allow_keys({"at", "nearest"});
     p.node = selector(s, dim);
+    p.node.nearest = s.boolean_or("nearest", false);
     p.quantity = n.choice("quantity", {"displacement", "velocity", "position", "reaction", "rotation"});
   } else if (n.has("body")) {
     n.allow_keys({"name", "body", "quantity", "component"});

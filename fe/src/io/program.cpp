@@ -130,7 +130,7 @@ int run_case(const CaseSpec& spec, const Options& opt) {
 
   std::vector<double> relaxed(probes.size(), std::nan(""));
   std::vector<Series> series(probes.size());
-  double max_balance_error = 0;
+  double max_balance_error = 0, relax_balance_error = 0;
   std::unique_ptr<common::FieldSeriesWriter> lines, rigid;
   const bool has_lines = solver.model().elements() > 0, has_rigid = !solver.model().bodies.empty();
   double next_field = -1;
@@ -152,14 +152,19 @@ int run_case(const CaseSpec& spec, const Options& opt) {
       solver.read_restart(opt.restart);
       spdlog::info("restarted from {} at t = {} s", opt.restart, solver.time());
     } else if (spec.relaxation.enabled) {
-      common::HistoryWriter relax_hist(dir + "/relaxation.csv", {{"pseudo_time", "s"}, {"step", "-"}, {"kinetic", "J"}});
+      common::HistoryWriter relax_hist(dir + "/relaxation.csv",
+                                       {{"pseudo_time", "s"}, {"step", "-"}, {"kinetic", "J"}, {"internal", "J"},
+                                        {"external_work", "J"}, {"damping_work", "J"}, {"energy_balance_error", "-"}});
       common::ProgressLine progress(spec.relaxation.max_time);
       const std::int64_t every = 100;
       const auto r = solver.relax(spec.relaxation, [&](double t, std::int64_t k, Real ke) {
-        if (k % every == 0) relax_hist.row({t, double(k), ke});
+        const auto& e = solver.energies();
+        if (k % every == 0) relax_hist.row({t, double(k), ke, e.internal, e.external_work, e.damping_work, e.balance_error()});
+        if (k > 10) relax_balance_error = std::max(relax_balance_error, e.balance_error());
         progress.update(t, k, "relaxation");
       });
-      summary["relaxation"] = {{"converged", r.converged}, {"pseudo_time_s", r.pseudo_time}, {"steps", r.steps},
+      max_balance_error = std::max(max_balance_error, relax_balance_error);
+      summary["relaxation"] = {{"converged", r.converged}, {"energy_balance_error", relax_balance_error}, {"pseudo_time_s", r.pseudo_time}, {"steps", r.steps},
                                {"peak_kinetic_J", r.peak_kinetic}, {"final_kinetic_J", r.final_kinetic}};
       solver.write_restart(dir + "/restart.h5");
       for (std::size_t i = 0; i < probes.size(); ++i) relaxed[i] = probes[i].sample(solver);

@@ -70,3 +70,26 @@ TEST(FeValidation, RigidSpin3D) {
   EXPECT_LE(metric(s, "kinetic_energy_drift"), 1e-6);
   EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
 }
+
+// Hanging cable relaxed to the elastic catenary (Irvine 1981; FORMULAS.md 8c): both ends at the same height,
+// span S, unstretched length L, weight w per unstretched length, axial stiffness EA. By symmetry V = wL/2 at
+// each end; H solves S = (2H/w) asinh(wL/(2H)) + HL/EA. End tension within 1 %, sag within 0.5 % of the span.
+TEST(FeValidation, Catenary) {
+  const auto s = run_case("fe_catenary");
+  expect_all_pass(s);
+  const double w = 7850.0 * 1e-3 * 9.81, ea = 1e9 * 1e-3, len = 12.0, span = 10.0;
+  auto span_of = [&](double h) { return 2 * h / w * std::asinh(w * len / (2 * h)) + h * len / ea; };
+  double lo = 1.0, hi = 1e6;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (span_of(mid) > span ? hi : lo) = mid;
+  }
+  const double h = 0.5 * (lo + hi), v = 0.5 * w * len;
+  const double tension = std::hypot(h, v);
+  const double sag = h / w * (std::sqrt(1 + std::pow(v / h, 2)) - 1) + w * len * len / (8 * ea);
+  EXPECT_NEAR(metric(s, "end_tension"), tension, 0.01 * tension);
+  EXPECT_NEAR(-metric(s, "horizontal_tension"), h, 0.01 * h);
+  EXPECT_NEAR(-metric(s, "sag"), sag, 0.005 * span);
+  EXPECT_TRUE(s["relaxation"]["converged"].get<bool>());
+  EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
+}

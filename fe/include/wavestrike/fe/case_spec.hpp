@@ -35,6 +35,7 @@ struct NodeSelector {
   enum class Kind { at, part, box } kind = Kind::at;
   Point3 at{}, box_min{}, box_max{};
   std::string part;
+  bool nearest = false;  ///< `at`: the nearest node, whatever its distance (probes)
   std::string file;  ///< where it was given, for messages
   int line = 0;
 };
@@ -68,6 +69,7 @@ struct PartSpec {
   LineMesh line;
   double area = 0;  ///< cable cross-section area
   bool tension_only = true;
+  double axial_damping = 0.05;  ///< cable dashpot, fraction of the element's critical damping
   double thickness = 0, width = 1.0;  ///< beam section (2D: width = out-of-plane depth)
   int integration_points = 5;          ///< through the thickness
   bool plane_strain = false;           ///< beam: E/(1 - nu^2) (elastic only)

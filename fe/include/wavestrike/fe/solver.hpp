@@ -140,6 +140,8 @@ class Solver {
   std::vector<typename Model_::W> body_torque_prev_;
   std::vector<typename Model_::V> v_scratch_;  ///< v^{n-1/2} during a step (allocated once)
   std::vector<typename Model_::W> w_scratch_;
+  std::vector<typename Model_::V> damp_prev_, body_damp_prev_;  ///< relaxation damping force at t^{n-1}
+  std::vector<typename Model_::W> damp_rot_prev_, body_damp_rot_prev_;
   std::vector<unsigned> driven_;  ///< dofs with a prescribed velocity, per node
   Real damping_acc_ = 0, damper_baseline_ = 0;
 };
