@@ -493,7 +493,7 @@ Model<D> build_model(const CaseSpec& spec) {
       else
         mom = Eigen::Vector3d(l.moment[0], l.moment[1], l.moment[2]);
       if (mom.norm() > 0 && !m.has_rotation[n]) fail_at(l.nodes, "a moment on a node without rotational dofs");
-      m.loads.push_back({n, to_vec<D>(l.force), mom, curve_id(l.curve)});
+      m.loads.push_back({n, to_vec<D>(l.force), mom, curve_id(l.curve), static_cast<int>(l.phase)});
     }
   }
   for (const auto& lm : spec.lumped_masses) {

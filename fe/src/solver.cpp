@@ -170,6 +170,7 @@ void Solver<D>::compute_forces(double t) {
     if (s.b >= 0) m.f_int[s.b] += f;
   }
   for (const auto& l : m.loads) {
+    if ((l.phase == 1 && phase_ != Phase::relaxation) || (l.phase == 2 && phase_ == Phase::relaxation)) continue;
     const Real scale = l.curve >= 0 ? m.curves[l.curve].at(t) : 1.0;
     m.f_ext[l.node] += scale * l.force;
     m.m_ext[l.node] += scale * l.moment;

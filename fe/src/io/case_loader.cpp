@@ -470,7 +470,7 @@ CaseSpec parse(const CaseNode& root) {
   }
   if (root.has("loads")) {
     for (const auto& ln : root.sequence("loads")) {
-      ln.allow_keys({"at", "part", "box", "force", "moment", "curve"});
+      ln.allow_keys({"at", "part", "box", "force", "moment", "curve", "phase"});
       LoadSpec l;
       l.nodes = selector(ln, d);
       check_selector(ln, l.nodes);
@@ -484,6 +484,11 @@ CaseSpec parse(const CaseNode& root) {
       }
       l.curve = ln.text_or("curve", "");
       check_curve(ln, "curve", l.curve);
+      const auto ph = ln.choice_or("phase", "always", {"always", "relaxation", "transient"});
+      l.phase = ph == "always" ? LoadSpec::Phase::always
+                               : (ph == "relaxation" ? LoadSpec::Phase::relaxation : LoadSpec::Phase::transient);
+      if (l.phase == LoadSpec::Phase::relaxation && !root.has("relaxation"))
+        ln.fail("phase", "'relaxation' needs a 'relaxation' section");
       c.loads.push_back(l);
     }
   }

@@ -209,8 +209,15 @@ int run_case(const CaseSpec& spec, const Options& opt) {
       output(dt_last);
       next_out += out_ticks;
       while (solver.time_ticks() < end_ticks) {
-        std::int64_t dt = solver.stable_step_ticks();
-        dt = std::min({dt, next_out - solver.time_ticks(), end_ticks - solver.time_ticks()});
+        // Equal steps up to the next output time instead of one clipped step: the central difference with a
+        // long-short-long step sequence near the critical step is unstable (seen on the cantilever at a
+        // safety factor of 0.8), so the interval is cut into n = ceil(remaining / dt_stable) equal steps.
+        const std::int64_t stable = solver.stable_step_ticks();
+        const std::int64_t remaining = std::min(next_out, end_ticks) - solver.time_ticks();
+        const std::int64_t n_left = (remaining + stable - 1) / stable;
+        std::int64_t dt = (remaining + n_left - 1) / n_left;
+        if (dt > stable) dt = remaining / (n_left + 1) + 1;
+        dt = std::min(dt, remaining);
         solver.step_ticks(dt);
         dt_last = common::SimClock::seconds(dt);
         if (solver.time_ticks() >= next_out || solver.time_ticks() >= end_ticks) {

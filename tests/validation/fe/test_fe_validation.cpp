@@ -93,3 +93,38 @@ TEST(FeValidation, Catenary) {
   EXPECT_TRUE(s["relaxation"]["converged"].get<bool>());
   EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
 }
+
+namespace {
+// Steel cantilever of the beam cases: L = 1 m, 10 x 10 mm.
+constexpr double kE = 2.1e11, kRho = 7850.0, kB = 0.01, kH = 0.01, kL = 1.0;
+constexpr double kI = kB * kH * kH * kH / 12, kA = kB * kH;
+}  // namespace
+
+// Small tip load: static tip deflection by dynamic relaxation within 1 % of Euler-Bernoulli PL^3/(3EI);
+// then free vibration from the static shape: f1 = (1.875104)^2/(2 pi L^2) sqrt(EI/(rho A)) within 2 %
+// (FORMULAS.md 8a; lumped mass).
+TEST(FeValidation, CantileverBeam2D) {
+  const auto s = run_case("fe_cantilever_beam_2d");
+  expect_all_pass(s);
+  const double p = 1.0, delta = p * kL * kL * kL / (3 * kE * kI);
+  EXPECT_NEAR(-metric(s, "static_tip_deflection"), delta, 0.01 * delta);
+  const double f1 = std::pow(1.875104, 2) / (2 * M_PI * kL * kL) * std::sqrt(kE * kI / (kRho * kA));
+  EXPECT_NEAR(metric(s, "first_frequency"), f1, 0.02 * f1);
+  EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
+}
+
+// Large tip load P L^2/EI = 3: tip deflection and shortening within 2 % of the elastica table
+// (cases/fe_cantilever_elastica_2d/cantilever_elastica_tip_load.csv, from reference-data/fe_structural).
+TEST(FeValidation, CantileverElastica2D) {
+  const auto s = run_case("fe_cantilever_elastica_2d");
+  expect_all_pass(s);
+  const auto table = wavestrike::common::CsvTable::read(kSource + "/cases/fe_cantilever_elastica_2d/cantilever_elastica_tip_load.csv");
+  const auto load = table.column("P_L2_over_EI"), w = table.column("tip_vertical_deflection_over_L"),
+             u = table.column("tip_horizontal_shortening_over_L");
+  std::size_t row = 0;
+  while (row < load.size() && load[row] != 3.0) ++row;
+  ASSERT_LT(row, load.size());
+  EXPECT_NEAR(-metric(s, "tip_deflection_over_L"), w[row], 0.02 * w[row]);
+  EXPECT_NEAR(-metric(s, "tip_shortening_over_L"), u[row], 0.02 * u[row]);
+  EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
+}

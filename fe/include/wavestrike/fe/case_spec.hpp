@@ -97,6 +97,7 @@ struct LoadSpec {
   Point3 force{};
   Point3 moment{};
   std::string curve;  ///< empty: constant
+  enum class Phase { always, relaxation, transient } phase = Phase::always;  ///< when the load acts
 };
 
 struct LumpedMassSpec {

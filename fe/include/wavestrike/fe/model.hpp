@@ -43,6 +43,7 @@ struct Model {
     V force;
     W moment;
     int curve;
+    int phase;  ///< 0 always, 1 relaxation only, 2 transient only
   };
   struct Spring {
     int a, b;  ///< b = -1: to the ground at `anchor`
