@@ -58,6 +58,18 @@ void BeamSet::add(int a, int b, Real l0, Real angle0, int section_id, int materi
   rest_angle.push_back(angle0);
   wave_speed.push_back(std::sqrt(moduli[section_id] / density));
   mass.push_back(density * sections[section_id].area * l0);
+  {
+    // Highest bending frequency of one free element with its lumped masses (an upper bound of the
+    // assembly's, by the element eigenvalue theorem): the mode w1 = -w2, theta1 = theta2 with
+    // U = 6 EI (theta + 2w/l)^2 / l gives omega^2 = (12 EI / l) (4 / (l^2 m) + 1 / (2 J)). It exceeds the
+    // axial 2c/l when the element is shorter than about its thickness.
+    const Section& sec = sections[section_id];
+    Real ei = 0;
+    for (int i = 0; i < sec.points; ++i) ei += moduli[section_id] * sec.y[i] * sec.y[i] * sec.w[i];
+    const std::size_t e = mass.size() - 1;
+    const Real j = rotary_inertia(e), m = mass[e];
+    bending_dt.push_back(2.0 / std::sqrt(12 * ei / l0 * (4 / (l0 * l0 * m) + 1 / (2 * j))));
+  }
   chord_rotation.push_back(0.0);
   for (int k = 0; k < kAlong * kMaxThickness; ++k) {
     fibre_stress.push_back(0);
@@ -143,7 +155,7 @@ void BeamSet::compute(const std::vector<Vec<2>>& x, const std::vector<Eigen::Mat
     // global forces f = B^T q (Crisfield eq. 7.32): r = (-c, -s, 0, c, s, 0), z = (s, -c, 0, -s, c, 0)
     const Real mz = (m1 + m2) / l;
     force[e] = {-c * f_u - s * mz, -s * f_u + c * mz, m1, c * f_u + s * mz, s * f_u - c * mz, m2};
-    stable_dt[e] = l0 / wave_speed[e];
+    stable_dt[e] = std::min(l0 / wave_speed[e], bending_dt[e]);
   }
 }
 

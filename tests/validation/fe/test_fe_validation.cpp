@@ -12,6 +12,7 @@
 #include <string>
 
 #include "wavestrike/common/run_output.hpp"
+#include "wavestrike/fe/io/probes.hpp"
 
 namespace {
 
@@ -126,5 +127,21 @@ TEST(FeValidation, CantileverElastica2D) {
   ASSERT_LT(row, load.size());
   EXPECT_NEAR(-metric(s, "tip_deflection_over_L"), w[row], 0.02 * w[row]);
   EXPECT_NEAR(-metric(s, "tip_shortening_over_L"), u[row], 0.02 * u[row]);
+  EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
+}
+
+// Turek & Hron (2006) CSM3 under gravity: amplitude and frequency of Uy at point A over 0-10 s against
+// cases/fe_turek_hron_csm3/turek_hron_csm3_pointA_reference.csv (FEATFLOW, via TrixiParticles.jl), evaluated
+// here with the same definitions (half peak-to-peak; zero crossings about the mean). Amplitude 5 %,
+// frequency 2 % (issue 3).
+TEST(FeValidation, TurekHronCsm3) {
+  const auto s = run_case("fe_turek_hron_csm3");
+  expect_all_pass(s);
+  const auto ref = wavestrike::common::CsvTable::read(kSource + "/cases/fe_turek_hron_csm3/turek_hron_csm3_pointA_reference.csv");
+  wavestrike::fe::Series uy{ref.column("time"), ref.column("Uy")};
+  const double amp = wavestrike::fe::series_amplitude(uy, 0.0, 10.0);
+  const double freq = wavestrike::fe::series_frequency(uy, 0.0, 10.0);
+  EXPECT_NEAR(metric(s, "uy_amplitude"), amp, 0.05 * amp);
+  EXPECT_NEAR(metric(s, "uy_frequency"), freq, 0.02 * freq);
   EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
 }

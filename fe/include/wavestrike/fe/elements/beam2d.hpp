@@ -31,7 +31,7 @@ struct BeamSet {
   // definition
   std::vector<std::array<int, 2>> nodes;
   std::vector<int> section, material, part;
-  std::vector<Real> rest_length, rest_angle, wave_speed, mass;
+  std::vector<Real> rest_length, rest_angle, wave_speed, mass, bending_dt;
   // state per element: chord rotation (unwrapped), per fibre point: stress, strain, plastic strain, eps_bar
   std::vector<Real> chord_rotation;
   std::vector<Real> fibre_stress, fibre_strain, fibre_plastic, fibre_eps_bar;  ///< size n * kAlong * kMaxThickness
