@@ -29,7 +29,10 @@ find_package(spdlog REQUIRED)
 # Compiler warnings and optimisation, as a usage-requirement target rather than global flags.
 add_library(wavestrike_build_flags INTERFACE)
 target_compile_options(wavestrike_build_flags INTERFACE -Wall -Wextra -Wpedantic
-  $<$<CONFIG:Release>:-O3> $<$<CONFIG:RelWithDebInfo>:-O2>)
+  $<$<CONFIG:Release>:-O3> $<$<CONFIG:RelWithDebInfo>:-O2>
+  # sqrt without errno (lets the pair loops use the vector square root) and FMA contraction; neither
+  # changes results between thread counts, since every thread runs the same instructions.
+  -fno-math-errno -ffp-contract=fast)
 if(WAVESTRIKE_NATIVE)
   target_compile_options(wavestrike_build_flags INTERFACE -march=native)
 endif()
@@ -38,6 +41,10 @@ if(WAVESTRIKE_ENABLE_ASAN)
   target_link_options(wavestrike_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 add_library(wavestrike::build_flags ALIAS wavestrike_build_flags)
+
+# All programs side by side in build/bin: the `wavestrike` launcher finds the programs of a coupled job
+# (coupler, sph, fe back ends) next to itself, as in an installed bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 set(WAVESTRIKE_SCRIPTS_DIR "${PROJECT_SOURCE_DIR}/scripts")
 
