@@ -32,11 +32,10 @@ void CellList<D>::build(const std::vector<Vec<D>>& x, const std::vector<std::uin
   const std::size_t n = x.size();
   key_.resize(n);
   std::fill(start_.begin(), start_.end(), 0u);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t k = static_cast<std::uint32_t>(block[i] * cells_) + cell_of(x[i]);
-    key_[i] = k;
-    ++start_[k + 1];
-  }
+  // The keys in parallel; the counting itself is a cheap serial pass.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) key_[i] = static_cast<std::uint32_t>(block[i] * cells_) + cell_of(x[i]);
+  for (std::size_t i = 0; i < n; ++i) ++start_[key_[i] + 1];
   const std::size_t nk = cells_ * kBlocks;
   for (int b = 0; b < kBlocks; ++b) occupied_[b].clear();
   for (std::size_t k = 0; k < nk; ++k) {

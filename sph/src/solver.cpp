@@ -524,11 +524,14 @@ void Solver<D>::step(std::int64_t dt_ticks) {
   const double t_new = common::SimClock::seconds(clock_.ticks() + dt_ticks);
   update_walls(t_new);
   // Particles outside the grid cannot be sorted: check before the cell list is rebuilt.
+  std::size_t outside = n;
+#pragma omp parallel for schedule(static) reduction(min : outside)
   for (std::size_t i = 0; i < n; ++i)
-    if (!cells_.inside(p_.x[i]))
-      throw SphFailure(std::isfinite(p_.x[i].squaredNorm()) ? "particle left the domain (geometry.domain)"
-                                                             : "NaN or infinite position",
-                       p_.id[i], format_position<D>(p_.x[i]), t_new, clock_.step() + 1);
+    if (!cells_.inside(p_.x[i])) outside = std::min(outside, i);
+  if (outside < n)
+    throw SphFailure(std::isfinite(p_.x[outside].squaredNorm()) ? "particle left the domain (geometry.domain)"
+                                                                : "NaN or infinite position",
+                     p_.id[outside], format_position<D>(p_.x[outside]), t_new, clock_.step() + 1);
   compute_rates();
   clock_.advance(dt_ticks);
   check_state_and_update_dt();
