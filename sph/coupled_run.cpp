@@ -76,12 +76,15 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   std::optional<common::FieldSeriesWriter> fields;
   if (root) {
     history.emplace(opt.out_dir + "/history.csv",
-                    std::vector<common::HistoryWriter::Column>{{"t", "s"}, {"phase", "0 relaxation, 1 transient"},
+                    std::vector<common::HistoryWriter::Column>{{"t", "s"}, {"phase", "0 relaxation 1 transient"},
                                                                {"kinetic_energy", D == 2 ? "J/m" : "J"},
                                                                {"contact_force_x", D == 2 ? "N/m" : "N"},
                                                                {"contact_force_y", D == 2 ? "N/m" : "N"},
                                                                {"contact_force_z", D == 2 ? "N/m" : "N"},
-                                                               {"contact_work_fluid", D == 2 ? "J/m" : "J"}});
+                                                               {"contact_work_fluid", D == 2 ? "J/m" : "J"},
+                                                               {"fluid_momentum_x", D == 2 ? "kg/s" : "kg m/s"},
+                                                               {"fluid_momentum_y", D == 2 ? "kg/s" : "kg m/s"},
+                                                               {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"}});
     fields.emplace(opt.out_dir, "particles");
     fields->write(frame_of(*solver));
   }
@@ -135,8 +138,13 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     particle_steps += solver->particles().size();
     Vec<D> total = Vec<D>::Zero();
     for (const auto& f : nodes.force) total += f;
+    Vec<D> momentum = Vec<D>::Zero();
+    const auto& pp = solver->particles();
+    for (std::size_t i = 0; i < pp.size(); ++i)
+      if (pp.is_fluid(i)) momentum += pp.mass[i] * pp.v[i];
     history->row({solver->clock().time(), phase == Phase::relaxation ? 0.0 : 1.0, solver->kinetic_energy(), total[0],
-                  total[1], D == 3 ? total[D - 1] : 0.0, work_total});
+                  total[1], D == 3 ? total[D - 1] : 0.0, work_total, momentum[0], momentum[1],
+                  D == 3 ? momentum[D - 1] : 0.0});
     if (w.write_output) fields->write(frame_of(*solver));
     if (w.write_restart) {
       write_restart<D>(*solver, opt.out_dir + "/relaxed.h5", "relaxed");

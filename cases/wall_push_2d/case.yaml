@@ -1,0 +1,37 @@
+# A vertical wall of interface nodes pushed at constant speed into a block of still water (2D), coupled:
+# wavestrike-sph + the fake FE back end (prescribed node motion) + the coupler. See README.md.
+name: wall_push_2d
+dimension: 2
+time:
+  end: 0.15
+  output_interval: 0.005
+  fields_interval: 0.025
+fluid:
+  density: 1000
+  sound_speed: 20
+  gravity: [0, -9.81]
+numerics:
+  particle_spacing: 0.005
+geometry:
+  domain: {min: [-0.05, -0.05], max: [0.45, 0.4]}
+  fluid:
+    - box: {min: [0, 0], max: [0.3, 0.15]}
+  walls:
+    - tank: {min: [0, 0], max: [0.4, 0.3], layers: 3}
+contact:
+  stiffness: 1.0e8
+  exponent: 4
+  dp_avg: 0.005
+structure:
+  backend: fake
+  fake:
+    dim: 2
+    nodes: 100
+    origin: [0.3025, 0.00125]
+    spacing: [0.0, 0.0025]
+    velocity: [-0.3, 0.0]
+    volume: 1.25e-5          # node spacing x dp_avg (m^2 per metre of width)
+    dt: 1.0e-4
+coupling:
+  n_sub: auto
+  window_timeout_s: 60
