@@ -24,3 +24,12 @@ add_dependencies(test_sph_bad_input wavestrike-sph)
 gtest_discover_tests(test_sph_bad_input WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS unit ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}"
     ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")
+
+add_executable(test_sph_run_failure test_run_failure.cpp)
+target_link_libraries(test_sph_run_failure PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json wavestrike::build_flags)
+target_compile_definitions(test_sph_run_failure PRIVATE WAVESTRIKE_SPH_EXE_DEFAULT="${_sph_exe}"
+  WAVESTRIKE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out_run_failure")
+add_dependencies(test_sph_run_failure wavestrike-sph)
+gtest_discover_tests(test_sph_run_failure WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES LABELS regression ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}"
+    ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")
