@@ -20,7 +20,7 @@ std::string program() {
 
 // The dam-break column of cases/dambreak_2d with a changed key, written to OUT/NAME.yaml.
 std::string write_case(const std::string& name, const std::string& domain, const std::string& walls,
-                       const std::string& checks) {
+                       const std::string& checks, const std::string& fluid = "{min: [0, 0], max: [0.05715, 0.1143]}") {
   std::filesystem::create_directories(WAVESTRIKE_TEST_OUT);
   const std::string path = std::string(WAVESTRIKE_TEST_OUT) + "/" + name + ".yaml";
   std::ofstream(path) << "name: " << name << R"(
@@ -31,7 +31,7 @@ numerics: {particle_spacing: 0.0028575}
 geometry:
   domain: )" << domain << R"(
   fluid:
-    - box: {min: [0, 0], max: [0.05715, 0.1143]}
+    - box: )" << fluid << R"(
   walls:
 )" << walls << checks;
   return path;
@@ -86,11 +86,13 @@ TEST(RunFailure, ParticleLeavingTheDomainStopsTheRun) {
   expect_failure_files("leaves_domain");
 }
 
-// The collapsing column compresses the water by far more than 0.2 % (the start is within it: hydrostatic 0.07 %): a band that narrow must trip.
+// A block of water dropped 5 cm onto the floor hits it at about 1 m/s: the water-hammer compression
+// rho0 v / c0 is about 7 %, far beyond a band of 0.7 % (the hydrostatic start, 0.2 %, is within it).
 TEST(RunFailure, DensityOutOfItsBandStopsTheRun) {
   const auto r = run("density_band", write_case("density_band", "{min: [-0.02, -0.02], max: [0.32, 0.2]}",
                                                 "    - tank: {min: [0, 0], max: [0.2858, 0.15], layers: 3}\n",
-                                                "checks: {density_band: 0.002}\n"));
+                                                "checks: {density_band: 0.007}\n",
+                                                "{min: [0, 0.05], max: [0.05715, 0.1]}"));
   EXPECT_EQ(r.code, 3) << r.log;
   EXPECT_NE(r.log.find("density"), std::string::npos) << r.log;
   ASSERT_TRUE(r.summary.is_object());
