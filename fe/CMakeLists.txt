@@ -15,5 +15,6 @@ target_link_libraries(wavestrike_fe
   PUBLIC wavestrike::common Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE CLI11::CLI11 wavestrike::build_flags)
 
-add_executable(wavestrike-fe main.cpp)
-target_link_libraries(wavestrike-fe PRIVATE wavestrike::fe wavestrike::build_flags)
+# The program alone links the coupling client (coupled_run.cpp): the FE library never sees MPI.
+add_executable(wavestrike-fe main.cpp coupled_run.cpp)
+target_link_libraries(wavestrike-fe PRIVATE wavestrike::fe wavestrike::coupling CLI11::CLI11 wavestrike::build_flags)

@@ -136,8 +136,15 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     }
     ++windows;
     particle_steps += solver->particles().size();
+    if (w.write_output) fields->write(frame_of(*solver));
+    if (w.write_restart) {
+      write_restart<D>(*solver, opt.out_dir + "/relaxed.h5", "relaxed");
+      write_restart<D>(*solver, opt.out_dir + "/restart.h5", "relaxed");
+    }
+    if (w.ends_run) write_restart<D>(*solver, opt.out_dir + "/restart.h5", "transient");
     Vec<D> total = Vec<D>::Zero();
     for (const auto& f : nodes.force) total += f;
+    if (!(w.write_output || w.ends_phase || w.ends_run)) continue;  // history rows at output times
     Vec<D> momentum = Vec<D>::Zero();
     const auto& pp = solver->particles();
     for (std::size_t i = 0; i < pp.size(); ++i)
@@ -145,12 +152,6 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     history->row({solver->clock().time(), phase == Phase::relaxation ? 0.0 : 1.0, solver->kinetic_energy(), total[0],
                   total[1], D == 3 ? total[D - 1] : 0.0, work_total, momentum[0], momentum[1],
                   D == 3 ? momentum[D - 1] : 0.0});
-    if (w.write_output) fields->write(frame_of(*solver));
-    if (w.write_restart) {
-      write_restart<D>(*solver, opt.out_dir + "/relaxed.h5", "relaxed");
-      write_restart<D>(*solver, opt.out_dir + "/restart.h5", "relaxed");
-    }
-    if (w.ends_run) write_restart<D>(*solver, opt.out_dir + "/restart.h5", "transient");
   }
   if (root) {
     const double wall = common::wall_seconds() - wall_start;

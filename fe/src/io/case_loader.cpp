@@ -365,9 +365,13 @@ MetricSpec metric(const CaseNode& n) {
   return m;
 }
 
-CaseSpec parse(const CaseNode& root) {
-  root.allow_keys({"case", "description", "dimension", "time", "gravity", "relaxation", "curves", "materials",
-                   "parts", "boundary", "loads", "lumped_masses", "springs", "probes", "metrics", "output"});
+// `embedded`: the `structure:` section of a coupled case, which also names its back end.
+CaseSpec parse(const CaseNode& root, bool embedded = false) {
+  std::vector<std::string> keys{"case", "description", "dimension", "time", "gravity", "relaxation", "curves",
+                                "materials", "parts", "boundary", "loads", "lumped_masses", "springs", "probes",
+                                "metrics", "output"};
+  if (embedded) keys.push_back("backend");
+  root.allow_keys(keys);
   CaseSpec c;
   c.file = root.file();
   c.name = root.text("case");
@@ -549,6 +553,9 @@ CaseSpec parse(const CaseNode& root) {
 }  // namespace
 
 CaseSpec load_case(const std::string& path) { return parse(CaseNode::load_file(path)); }
+CaseSpec load_structure_case(const std::string& path) {
+  return parse(CaseNode::load_file(path).map("structure"), /*embedded=*/true);
+}
 CaseSpec load_case_string(const std::string& text, const std::string& file) {
   return parse(CaseNode::load_string(text, file));
 }

@@ -169,6 +169,8 @@ struct CaseSpec {
 
 /// Parses and validates a case file; throws common::CaseError (file, line, key, allowed values).
 CaseSpec load_case(const std::string& path);
+/// The `structure:` section of a coupled case (the FE model, plus `backend: fe`), same validation.
+CaseSpec load_structure_case(const std::string& path);
 /// Same, from text (tests).
 CaseSpec load_case_string(const std::string& text, const std::string& file);
 

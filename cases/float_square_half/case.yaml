@@ -1,0 +1,46 @@
+# Campbell & Vignjevic 4.1: a 10 cm square float of half the water's density (2D). Coupled dynamic
+# relaxation with rotation prevented, then released: it rotates and settles at 45 degrees. See README.md.
+name: float_square_half
+dimension: 2
+time:
+  end: 6.0
+  output_interval: 0.02
+  fields_interval: 0.1
+fluid:
+  density: 1000
+  sound_speed: 24.3        # 10 sqrt(2 g H), H = 0.3 m
+  gravity: [0, -9.81]
+numerics:
+  particle_spacing: 0.005  # a / 20
+geometry:
+  domain: {min: [-0.05, -0.05], max: [0.65, 0.6]}
+  fluid:
+    - difference:
+        - box: {min: [0, 0], max: [0.6, 0.3]}
+        - box: {min: [0.25, 0.25], max: [0.35, 0.35]}
+  walls:
+    - tank: {min: [0, 0], max: [0.6, 0.45], layers: 3}
+relaxation:
+  damping: 10              # [1/s], fluid damping during the coupled relaxation
+contact:
+  stiffness: 5.0e7
+  exponent: 4
+  dp_avg: 0.005
+structure:
+  backend: fe
+  case: float_square_half_structure
+  dimension: 2
+  time: {end: 6.0, output_interval: 0.02, max_step: 1.0e-4}
+  gravity: [0, -9.81]
+  parts:
+    - name: float
+      type: rigid
+      shape:
+        polygon: {points: [[0.25, 0.25], [0.35, 0.25], [0.35, 0.35], [0.25, 0.35]], node_spacing: 0.0025}
+      mass: 5.0              # 0.5 x 1000 kg/m^3 x 0.01 m^2 (per metre of width)
+      constraints:
+        - {dofs: [rz], phase: relaxation}
+coupling:
+  n_sub: auto
+  relaxation: {duration: 0.3, constraints: no_rotation}
+  window_timeout_s: 120

@@ -1,0 +1,151 @@
+#include "coupled_run.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
+
+#include "wavestrike/common/case_file.hpp"
+#include "wavestrike/common/logging.hpp"
+#include "wavestrike/common/run_output.hpp"
+#include "wavestrike/coupling/participant.hpp"
+#include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/solver.hpp"
+
+namespace wavestrike::fe {
+
+bool is_coupled_case(const std::string& case_file) {
+  try {
+    return common::CaseNode::load_file(case_file).has("structure");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+namespace {
+
+using coupling::Participant;
+
+template <int D>
+int run_windows(Participant& part, const CaseSpec& spec, double contact_thickness, const std::string& out_dir,
+                double relaxation_damping) {
+  std::optional<Solver<D>> solver;
+  try {
+    solver.emplace(spec);
+    if (part.rank() == 0) common::make_output_dir(out_dir);
+  } catch (const std::exception& e) {
+    part.abort(std::string("FE set-up failed: ") + e.what());
+  }
+  Solver<D>& s = *solver;
+  // Interface nodes: their contact volume is the tributary area times the contact layer thickness
+  // (contact.dp_avg), the V_j of the Cranfield contact potential.
+  const auto& ids_int = s.interface_nodes();
+  std::vector<std::int64_t> ids(ids_int.begin(), ids_int.end());
+  std::vector<double> pos, vel, volumes;
+  s.positions(pos);
+  for (double a : s.interface_area()) volumes.push_back(a * contact_thickness);
+  if (ids.empty()) part.abort(spec.file + ": the structure has no interface nodes (a rigid body or a contact: true part)");
+  part.set_interface_nodes(ids, pos, volumes, D);
+  part.initialize();
+
+  const auto& model = s.model();
+  const bool has_body = !model.bodies.empty();
+  common::HistoryWriter history(out_dir + "/history.csv",
+                                {{"t", "s"}, {"phase", "0 relaxation 1 transient"}, {"x", "m"}, {"y", "m"},
+                                 {"vx", "m/s"}, {"vy", "m/s"}, {"angle_deg", "deg"}, {"interface_work", "J"},
+                                 {"n_sub", "-"}});
+  coupling::Phase phase = part.setup().relaxation_ticks > 0 ? coupling::Phase::relaxation : coupling::Phase::transient;
+  if (phase == coupling::Phase::relaxation) s.set_phase(Phase::relaxation, relaxation_damping);
+  double angle0 = has_body ? model.bodies[0].angle : 0.0;
+  long long windows = 0;
+  double sub_steps = 0;
+  const double wall_start = common::wall_seconds();
+  s.velocities(vel);
+  while (auto w = part.exchange_structure(pos, vel, s.stable_time_step())) {
+    if (w->phase != phase) {
+      phase = w->phase;
+      s.end_relaxation();
+      s.set_phase(Phase::transient);
+    }
+    s.set_interface_forces(part.forces());
+    try {
+      for (int k = 0; k < w->n_sub; ++k) {
+        const std::int64_t t0 = k == 0 ? w->t_ticks : w->sub_step_end_ticks(k);
+        s.step_ticks(w->sub_step_end_ticks(k + 1) - t0);
+      }
+    } catch (const std::exception& e) {
+      part.abort(fmt::format("t = {:.6g} s: {}", s.time(), e.what()));
+    }
+    ++windows;
+    sub_steps += w->n_sub;
+    s.positions(pos);
+    s.velocities(vel);
+    if (has_body && (w->write_output || w->ends_phase || w->ends_run)) {
+      const auto& b = model.bodies[0];
+      history.row({s.time(), phase == coupling::Phase::relaxation ? 0.0 : 1.0, b.x_cg[0], b.x_cg[1], b.v_cg[0],
+                   b.v_cg[1], (b.angle - angle0) * 180.0 / std::numbers::pi, s.interface_work(),
+                   static_cast<double>(w->n_sub)});
+    }
+    if (w->write_restart) s.write_restart(out_dir + "/restart.h5");
+  }
+  if (part.rank() == 0) {
+    nlohmann::json j;
+    j["case"] = spec.name;
+    j["program"] = "wavestrike-fe";
+    j["status"] = "ok";
+    j["coupled"] = true;
+    j["windows"] = windows;
+    j["mean_n_sub"] = windows ? sub_steps / windows : 0.0;
+    j["steps"] = s.steps();
+    j["nodes"] = model.nodes();
+    j["interface_nodes"] = ids.size();
+    j["wall_s"] = common::wall_seconds() - wall_start;
+    j["interface_work"] = s.interface_work();
+    j["metrics"] = nlohmann::json::object();
+    if (has_body) {
+      j["final_angle_deg"] = (model.bodies[0].angle - angle0) * 180.0 / std::numbers::pi;
+    }
+    common::write_text_atomic(out_dir + "/summary.json", j.dump(2) + "\n");
+  }
+  part.finalize();
+  return 0;
+}
+
+}  // namespace
+
+int run_coupled(int argc, char** argv) {
+  CLI::App app{"wavestrike-fe (coupled back end)"};
+  std::string case_file, out_dir;
+  int threads = 0;
+  app.add_option("case", case_file)->required();
+  app.add_option("--out", out_dir)->required();
+  app.add_option("--threads", threads);
+  app.allow_extras();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  common::setup_logging("wavestrike-fe");
+  Participant part(coupling::Role::fe, case_file, argc, argv);
+  CaseSpec spec;
+  double thickness = 0, damping = 10.0;
+  try {
+    spec = load_structure_case(case_file);
+    const auto root = common::CaseNode::load_file(case_file);
+    const auto contact = root.map("contact");
+    const auto num = root.map("numerics");
+    thickness = contact.has("dp_avg") ? contact.real("dp_avg", common::Bounds::positive())
+                                      : num.real("particle_spacing", common::Bounds::positive());
+    if (spec.relaxation.enabled) damping = spec.relaxation.damping;
+  } catch (const std::exception& e) {
+    part.abort(e.what());
+  }
+  return spec.dimension == 2 ? run_windows<2>(part, spec, thickness, out_dir, damping)
+                             : run_windows<3>(part, spec, thickness, out_dir, damping);
+}
+
+}  // namespace wavestrike::fe
