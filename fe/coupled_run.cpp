@@ -13,6 +13,7 @@
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/coupling/participant.hpp"
 #include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/io/probes.hpp"
 #include "wavestrike/fe/solver.hpp"
 
 namespace wavestrike::fe {
@@ -53,10 +54,16 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
 
   const auto& model = s.model();
   const bool has_body = !model.bodies.empty();
-  common::HistoryWriter history(out_dir + "/history.csv",
-                                {{"t", "s"}, {"phase", "0 relaxation 1 transient"}, {"x", "m"}, {"y", "m"},
-                                 {"vx", "m/s"}, {"vy", "m/s"}, {"angle_deg", "deg"}, {"interface_work", "J"},
-                                 {"n_sub", "-"}});
+  // The case's probes (history columns) and metrics, as in the stand-alone program.
+  std::vector<Probe<D>> probes;
+  for (const auto& ps : spec.probes) probes.emplace_back(ps, s);
+  std::vector<common::HistoryWriter::Column> cols{{"t", "s"}, {"phase", "0 relaxation 1 transient"}, {"x", "m"},
+                                                  {"y", "m"}, {"vx", "m/s"}, {"vy", "m/s"}, {"angle_deg", "deg"},
+                                                  {"interface_work", "J"}, {"n_sub", "-"}};
+  for (const auto& pr : probes) cols.push_back({pr.spec().name, pr.unit()});
+  common::HistoryWriter history(out_dir + "/history.csv", cols);
+  std::vector<Series> series(probes.size());
+  std::vector<double> relaxed(probes.size(), 0.0);
   coupling::Phase phase = part.setup().relaxation_ticks > 0 ? coupling::Phase::relaxation : coupling::Phase::transient;
   if (phase == coupling::Phase::relaxation) s.set_phase(Phase::relaxation, relaxation_damping);
   double angle0 = has_body ? model.bodies[0].angle : 0.0;
@@ -83,11 +90,28 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     sub_steps += w->n_sub;
     s.positions(pos);
     s.velocities(vel);
-    if (has_body && (w->write_output || w->ends_phase || w->ends_run)) {
-      const auto& b = model.bodies[0];
-      history.row({s.time(), phase == coupling::Phase::relaxation ? 0.0 : 1.0, b.x_cg[0], b.x_cg[1], b.v_cg[0],
-                   b.v_cg[1], (b.angle - angle0) * 180.0 / std::numbers::pi, s.interface_work(),
-                   static_cast<double>(w->n_sub)});
+    if (w->write_output || w->ends_phase || w->ends_run) {
+      std::vector<double> row{s.time(), phase == coupling::Phase::relaxation ? 0.0 : 1.0, 0, 0, 0, 0, 0,
+                              s.interface_work(), static_cast<double>(w->n_sub)};
+      if (has_body) {
+        const auto& b = model.bodies[0];
+        row[2] = b.x_cg[0];
+        row[3] = b.x_cg[1];
+        row[4] = b.v_cg[0];
+        row[5] = b.v_cg[1];
+        row[6] = (b.angle - angle0) * 180.0 / std::numbers::pi;
+      }
+      for (std::size_t k = 0; k < probes.size(); ++k) {
+        const double v = probes[k].sample(s);
+        row.push_back(v);
+        if (phase == coupling::Phase::relaxation) {
+          relaxed[k] = v;
+        } else {
+          series[k].t.push_back(s.time());
+          series[k].value.push_back(v);
+        }
+      }
+      history.row(row);
     }
     if (w->write_restart) s.write_restart(out_dir + "/restart.h5");
   }
@@ -104,7 +128,14 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     j["interface_nodes"] = ids.size();
     j["wall_s"] = common::wall_seconds() - wall_start;
     j["interface_work"] = s.interface_work();
-    j["metrics"] = nlohmann::json::object();
+    std::vector<common::Metric> metrics;
+    for (const auto& ms : spec.metrics)
+      for (std::size_t k = 0; k < probes.size(); ++k)
+        if (probes[k].spec().name == ms.probe) metrics.push_back(compute_metric(ms, series[k], relaxed[k]));
+    bool pass = true;
+    for (const auto& m : metrics) pass = pass && m.pass;
+    j["metrics"] = common::metrics_to_json(metrics);
+    j["metrics_pass"] = pass;
     if (has_body) {
       j["final_angle_deg"] = (model.bodies[0].angle - angle0) * 180.0 / std::numbers::pi;
     }

@@ -40,7 +40,16 @@ structure:
       mass: 5.0              # 0.5 x 1000 kg/m^3 x 0.01 m^2 (per metre of width)
       constraints:
         - {dofs: [rz], phase: relaxation}
+  probes:
+    - {name: angle, body: float, quantity: angle}
+    - {name: angular_velocity, body: float, quantity: angular_velocity}
+    - {name: y_cg, body: float, quantity: position, component: y}
+  metrics:
+    - {name: final_angle_deg, probe: angle, kind: final, reference: 45.0, tolerance: 2.0, unit: deg,
+       note: "stable tilt of a square of density ratio 0.5 (FORMULAS.md 5.1; Campbell & Vignjevic 4.1)"}
+    - {name: final_angular_velocity, probe: angular_velocity, kind: final, reference: 0.0, tolerance: 0.0573, unit: deg/s,
+       note: "residual angular velocity below 1e-3 rad/s"}
 coupling:
   n_sub: auto
-  relaxation: {duration: 0.3, constraints: no_rotation}
+  relaxation: {duration: 0.5, constraints: no_rotation}
   window_timeout_s: 120
