@@ -3,8 +3,6 @@
 #include <fmt/format.h>
 #include <time.h>
 
-#include <sched.h>
-
 #include <algorithm>
 
 namespace wavestrike::coupling::mpi {
@@ -15,20 +13,7 @@ RemoteAbort::RemoteAbort(const AbortJob& m)
                                      m.reason)),
       message(m) {}
 
-namespace {
-// Sends of this process still in flight, over all links. A large message over shared memory goes in
-// fragments that move only while the sender calls into MPI: sleeping 200 us between progress calls
-// made a 5 MB message take ~30 ms. While a send is in flight a waiting loop therefore only yields the
-// core (sched_yield) instead of sleeping; every send is to a receiver that is already waiting, so this
-// lasts as long as the copy, not as long as the other side's computation.
-int g_sends_in_flight = 0;
-}  // namespace
-
 void Backoff::sleep() {
-  if (g_sends_in_flight > 0) {
-    sched_yield();
-    return;
-  }
   timespec ts{0, us_ * 1000};
   nanosleep(&ts, nullptr);
   us_ = std::min<long>(us_ * 2, 200);
@@ -39,7 +24,6 @@ void Link::send(MessageKind kind, Bytes bytes) {
   Pending& p = pending_.back();
   MPI_Isend(p.bytes.data(), static_cast<int>(p.bytes.size()), MPI_BYTE, 0, static_cast<int>(kind), comm_,
             &p.request);
-  ++g_sends_in_flight;
   progress_sends();
 }
 
@@ -47,7 +31,6 @@ bool Link::progress_sends() {
   for (auto it = pending_.begin(); it != pending_.end();) {
     int done = 0;
     MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
-    if (done) --g_sends_in_flight;
     it = done ? pending_.erase(it) : std::next(it);
   }
   return pending_.empty();
