@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   FakeStructure f;
   try {
     f = FakeStructure::load(case_file);
-    common::make_output_dir(out_dir);
+    if (p.rank() == 0) common::make_output_dir(out_dir);
   } catch (const std::exception& e) {
     p.abort(e.what());
   }
@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
     auto w = p.exchange_structure(x_sent, v, dt_fe);
     if (!w) break;
     const auto& force = p.forces();
+    if (force.size() != n) p.abort("forces of " + std::to_string(force.size()) + " values on FE rank " + std::to_string(p.rank()));
     const std::int64_t dt_fe_ticks = common::SimClock::to_ticks_floor(dt_fe);
     for (int k = 0; k < w->n_sub; ++k) {
       const std::int64_t len = w->sub_step_end_ticks(k + 1) - w->sub_step_end_ticks(k);
@@ -129,11 +130,12 @@ int main(int argc, char** argv) {
   s["restarts"] = restarts;
   s["t_elapsed"] = common::SimClock::seconds(elapsed_ticks);
   s["t_elapsed_ticks"] = elapsed_ticks;
+  s["ranks"] = p.size();
   std::vector<common::Metric> metrics;
   metrics.push_back({"contact_work", work, {}, {}, true, "J", "sum of F . dx over the windows, as the FE applied it"});
   metrics.push_back({"impulse_y", impulse[1], {}, {}, true, "N s", "sum of F_y dt"});
   s["metrics"] = common::metrics_to_json(metrics);
-  common::write_text_atomic(out_dir + "/summary.json", s.dump(2) + "\n");
+  if (p.rank() == 0) common::write_text_atomic(out_dir + "/summary.json", s.dump(2) + "\n");
   p.finalize();
   return 0;
 }

@@ -16,6 +16,8 @@ namespace {
 // Tags of MPI_Intercomm_create, one per link, so the coupler can build both without crosstalk.
 constexpr int kTagLinkSph = 4101;
 constexpr int kTagLinkFe = 4102;
+// Programs reach the start-up at different times (each loads its case first); generous.
+constexpr double kStartupTimeout_s = 600.0;
 
 [[noreturn]] void bad_layout(int world_rank, const std::string& problem) {
   if (world_rank == 0) {
@@ -52,7 +54,25 @@ JobComms connect(Role role, int* argc, char*** argv) {
   // Every rank learns the whole layout, so every rank reaches the same verdict on a bad job line.
   const int mine = static_cast<int>(role);
   std::vector<int> roles(static_cast<std::size_t>(c.world_size));
-  MPI_Allgather(&mine, 1, MPI_INT, roles.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  // Non-blocking, with sleeps: a program that is slow to get here (long set-up before its
+  // Participant) must not make the others spin a core in a blocking collective.
+  MPI_Request request;
+  MPI_Iallgather(&mine, 1, MPI_INT, roles.data(), 1, MPI_INT, MPI_COMM_WORLD, &request);
+  const double deadline = MPI_Wtime() + kStartupTimeout_s;
+  for (Backoff backoff;;) {
+    int done = 0;
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) break;
+    if (MPI_Wtime() > deadline) {
+      std::fprintf(stderr,
+                   "wavestrike-coupling: %s (world rank %d): not every program of the job reached its coupling "
+                   "start-up within %.0f s\n",
+                   role_name(role), c.world_rank, kStartupTimeout_s);
+      std::fflush(stderr);
+      MPI_Abort(MPI_COMM_WORLD, common::kExitRunFailed);
+    }
+    backoff.sleep();
+  }
   int n_coupler = 0, first_coupler = -1, first_sph = -1, first_fe = -1;
   for (int r = 0; r < c.world_size; ++r) {
     const int v = roles[static_cast<std::size_t>(r)];

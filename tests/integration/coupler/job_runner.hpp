@@ -43,11 +43,11 @@ inline std::string mpirun_prefix(int timeout_s = 30) {
 
 /// The coupler + Ns fake SPH + the fake FE in one MPMD line. sph_case lets a test give SPH another file.
 inline JobResult run_fake_job(const std::string& dir, const std::string& case_file, int sph_ranks = 1,
-                              const std::string& sph_case = "") {
+                              const std::string& sph_case = "", int fe_ranks = 1) {
   const std::string sc = sph_case.empty() ? case_file : sph_case;
   const std::string cmd = mpirun_prefix() + " -np 1 " + WAVESTRIKE_COUPLER_EXE + " " + case_file + " --out " + dir +
                           "/coupler : -np " + std::to_string(sph_ranks) + " " + WAVESTRIKE_FAKE_SPH_EXE + " " + sc +
-                          " --out " + dir + "/sph : -np 1 " + WAVESTRIKE_FAKE_FE_EXE + " " + case_file + " --out " +
+                          " --out " + dir + "/sph : -np " + std::to_string(fe_ranks) + " " + WAVESTRIKE_FAKE_FE_EXE + " " + case_file + " --out " +
                           dir + "/fe";
   return run_command(cmd);
 }

@@ -209,3 +209,14 @@ TEST(CoupledJob, WaitingDoesNotBurnACore) {
   // The FE waited most of the time: its wait time is measured, and is most of its wall time.
   EXPECT_GT(s["wall"]["fe"]["wait_s"].get<double>(), 0.8);
 }
+
+TEST(CoupledJob, FeWithTwoRanksGetsTheForcesOnEveryRank) {
+  const std::string dir = test_dir("fe_two_ranks");
+  const std::string c = write_file(dir + "/case.yaml", fake_case("", "", "{window_timeout_s: 10}", 0.002));
+  const JobResult r = run_fake_job(dir, c, 1, "", 2);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_contains(r, "fe (2 ranks)");
+  const auto fe = read_json(dir + "/fe/summary.json");
+  EXPECT_EQ(fe["ranks"], 2);
+  EXPECT_EQ(fe["sub_steps"], read_json(dir + "/coupler/summary.json")["n_sub"]["total_fe_steps"]);
+}
