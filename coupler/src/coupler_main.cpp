@@ -4,9 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/common/logging.hpp"
 #include "wavestrike/common/run_output.hpp"
+#include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/coupler/coupler.hpp"
 #include "wavestrike/coupler/coupling_case.hpp"
 #include "wavestrike/coupling/mpi/job.hpp"
@@ -17,15 +20,44 @@ int main(int argc, char** argv) {
   std::string case_file, out_dir;
   bool verbose = false;
   app.add_option("case", case_file, "case file (YAML)")->required();
-  app.add_option("--out", out_dir, "output folder of the coupler (history.csv, summary.json, progress.json)")
-      ->required();
+  app.add_option("--out", out_dir, "output folder of the coupler (history.csv, summary.json, progress.json)");
   app.add_flag("-v,--verbose", verbose, "log every window");
+  bool check_only = false;
+  app.add_flag("--check", check_only, "validate the case's coupling section, print the schedule settings, exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : common::kExitBadInput;  // mpirun then stops the rest of the job
   }
   common::setup_logging("coupler", verbose);
+  if (check_only) {  // no MPI: a case check runs anywhere
+    try {
+      const coupler::CouplingCase c = coupler::CouplingCase::load(case_file);
+      using common::SimClock;
+      std::printf("%s: %s\n", case_file.c_str(), c.coupled() ? "coupled" : "fluid only (no coupler)");
+      if (c.coupled()) {
+        std::printf("  structure back end: %s\n", c.backend.c_str());
+        if (c.relaxation_ticks > 0)
+          std::printf("  relaxation: %g s, constraints %s\n", SimClock::seconds(c.relaxation_ticks),
+                      c.relaxation_constraints.c_str());
+        std::printf("  transient: 0 .. %g s, windows end on every %g s\n", SimClock::seconds(c.end_ticks),
+                    SimClock::seconds(c.output_interval_ticks));
+        if (c.n_sub.fixed)
+          std::printf("  n_sub: fixed %d\n", c.n_sub.n_sub);
+        else
+          std::printf("  n_sub: auto = ceil(dt / dt_fe), at most %d\n", c.n_sub.max_n_sub);
+        std::printf("  window timeout: %g s\n", c.window_timeout_s);
+      }
+      return 0;
+    } catch (const common::CaseError& e) {
+      spdlog::error("{}", e.what());
+      return common::kExitBadInput;
+    }
+  }
+  if (out_dir.empty()) {
+    spdlog::error("--out DIR is required (or use --check)");
+    return common::kExitBadInput;
+  }
 
   // Connect first: the participants are already waiting in their collective start-up, and a bad case
   // file must stop them too (abort_job), not leave them hanging.

@@ -17,3 +17,16 @@ target_compile_definitions(coupler_integration_tests PRIVATE
   WAVESTRIKE_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/runs")
 add_dependencies(coupler_integration_tests wavestrike wavestrike-coupler wavestrike-fake-sph wavestrike-fake-fe)
 gtest_discover_tests(coupler_integration_tests PROPERTIES LABELS integration TIMEOUT 60)
+
+# wavestrike-coupler --check: validates the coupling section without MPI.
+add_test(NAME coupler_check_good_case
+  COMMAND wavestrike-coupler --check ${CMAKE_CURRENT_SOURCE_DIR}/cases/fake_coupled.yaml)
+set_tests_properties(coupler_check_good_case PROPERTIES LABELS integration TIMEOUT 10
+  PASS_REGULAR_EXPRESSION "relaxation: 0.002 s, constraints no_rotation")
+add_test(NAME coupler_check_bad_key
+  COMMAND wavestrike-coupler --check ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_coupling_key.yaml)
+set_tests_properties(coupler_check_bad_key PROPERTIES LABELS integration TIMEOUT 10 WILL_FAIL TRUE)
+add_test(NAME coupler_check_bad_key_message
+  COMMAND wavestrike-coupler --check ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_coupling_key.yaml)
+set_tests_properties(coupler_check_bad_key_message PROPERTIES LABELS integration TIMEOUT 10
+  PASS_REGULAR_EXPRESSION "bad_coupling_key.yaml:6: key 'coupling.max_nsub': unknown key")
