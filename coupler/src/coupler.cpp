@@ -255,7 +255,7 @@ void Run::loop() {
   for (;;) {
     window_ = schedule_.window_index();
     // 1. FE -> coupler: the interface at t and dt_fe (at the end of the run: the final state).
-    const StructureState st = expect(fe_, sph_, MessageKind::structure_state, window_, decode_structure_state,
+    StructureState st = expect(fe_, sph_, MessageKind::structure_state, window_, decode_structure_state,
                                      case_.window_timeout_s, fe_times_.coupler_wait_s);
     const Phase want_phase = schedule_.done() ? Phase::transient : schedule_.phase();
     if (st.phase != want_phase || st.t_ticks != schedule_.t_ticks())
@@ -275,10 +275,12 @@ void Run::loop() {
     is.phase = schedule_.phase();
     is.t_ticks = schedule_.t_ticks();
     is.constraints_active = schedule_.phase() == Phase::relaxation && case_.relaxation_constraints != "none";
-    is.positions = st.positions;
-    is.velocities = st.velocities;
+    // Moved, not copied, through the message and back: with 1e5 nodes each copy is megabytes.
+    is.positions = std::move(st.positions);
+    is.velocities = std::move(st.velocities);
     sph_.send(MessageKind::interface_state, encode(is));
-    const FluidForces ff = expect(sph_, fe_, MessageKind::fluid_forces, window_, decode_fluid_forces,
+    st.positions = std::move(is.positions);
+    FluidForces ff = expect(sph_, fe_, MessageKind::fluid_forces, window_, decode_fluid_forces,
                                   case_.window_timeout_s, sph_times_.coupler_wait_s);
     check_node_array(ff.forces, "a contact force", "sph");
     if (!(std::isfinite(ff.dt_sph) && ff.dt_sph > 0.0)) fail(fmt::format("sph proposed dt_sph = {}", ff.dt_sph));
@@ -299,17 +301,18 @@ void Run::loop() {
     log_sub_cycling(w, st.dt_fe);
 
     // 4. to both before waiting on either, so SPH and the FE sub-steps run at the same time.
-    sph_.send(MessageKind::window_command, encode(WindowCommand{w, {}}));
-    fe_.send(MessageKind::window_command, encode(WindowCommand{w, ff.forces}));
-
     row = Row{};
     row.w = w;
     row.dt_sph = ff.dt_sph;
     row.dt_fe = st.dt_fe;
     for (std::size_t i = 0; i < ff.forces.size(); ++i) row.force[i % setup_.dim] += ff.forces[i];
     have_row = true;
-    x_prev = st.positions;
-    forces_prev = ff.forces;
+
+    sph_.send(MessageKind::window_command, encode(WindowCommand{w, {}}));
+    WindowCommand to_fe{w, std::move(ff.forces)};
+    fe_.send(MessageKind::window_command, encode(to_fe));
+    x_prev = std::move(st.positions);
+    forces_prev = std::move(to_fe.forces);
 
     ++windows_;
     if (w.phase == Phase::relaxation) ++windows_relaxation_;
