@@ -29,9 +29,11 @@
 //   p.finalize();
 //
 // Failure: every method checks its inputs (sizes, NaN/Inf, dt > 0) and every message it receives
-// (kind, window index, sizes). Any failure, a wait longer than the case's coupling.window_timeout_s,
-// or an abort from the other side prints "wavestrike-coupling: ROLE rank R, window W: REASON" and
-// stops the whole job (MPI_Abort, exit code 3): the methods return only on success. A program that
+// (kind, window index, sizes, phase and time). Any failure, a wait longer than 1.5 x the case's
+// coupling.window_timeout_s + 2 s (longer than the coupler's own deadline, so the coupler names a late
+// program first), or an abort from the other side prints "wavestrike-coupling: ROLE rank R, window W:
+// REASON" and stops the whole job (MPI_Abort, exit code 3; a rejected handshake, such as a different
+// case file than the coupler's, exit code 2): the methods return only on success. A program that
 // hits its own error (an exception, an instability) calls abort(reason). A Participant destroyed
 // without finalize() (an escaping exception) aborts the job too, so no other process is left waiting.
 //
