@@ -16,6 +16,8 @@
 //       dt: 1.5e-5                # the stable step it proposes, s
 //       dt_variation: 0.0         # relative: dt * (1 + a sin(window)), to exercise a varying n_sub
 //       fault: {window: 5, mode: abort}   # optional, tests (see fault.hpp)
+#include <sys/resource.h>
+
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -24,12 +26,20 @@
 
 #include "fault.hpp"
 #include "wavestrike/common/case_file.hpp"
+#include "wavestrike/common/logging.hpp"
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/coupling/participant.hpp"
 
 namespace {
 using namespace wavestrike;
+
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
 
 struct FakeStructure {
   int dim = 2;
@@ -136,6 +146,14 @@ int main(int argc, char** argv) {
   metrics.push_back({"impulse_y", impulse[1], {}, {}, true, "N s", "sum of F_y dt"});
   s["metrics"] = common::metrics_to_json(metrics);
   if (p.rank() == 0) common::write_text_atomic(out_dir + "/summary.json", s.dump(2) + "\n");
+  // CPU and wall time spent in finalize(), which waits for every program of the job to end: a test
+  // checks that waiting there does not burn a core.
+  const double wall0 = common::wall_seconds(), cpu0 = cpu_seconds();
+  const int rank = p.rank();
   p.finalize();
+  if (rank == 0) {
+    nlohmann::json f{{"wall_s", common::wall_seconds() - wall0}, {"cpu_s", cpu_seconds() - cpu0}};
+    common::write_text_atomic(out_dir + "/finalize.json", f.dump() + "\n");
+  }
   return 0;
 }

@@ -113,11 +113,24 @@ JobComms connect(Role role, int* argc, char*** argv) {
 }
 
 void disconnect(JobComms& c) {
+  // MPI_Finalize synchronises the whole job and spins while it waits; a program that ends first (the
+  // FE, while SPH still writes its last fields) would burn a core in it. Meet in a non-blocking
+  // barrier with sleeps first, so the blocking part is short. Every program of the job calls
+  // disconnect() (through Participant::finalize() or the coupler's main), so the barrier matches.
+  int finalised = 0;
+  MPI_Finalized(&finalised);
+  if (!finalised) {
+    MPI_Request request;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    const double deadline = MPI_Wtime() + kStartupTimeout_s;
+    int done = 0;
+    for (Backoff backoff; !done && MPI_Wtime() < deadline; backoff.sleep())
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (!done) MPI_Request_free(&request);
+  }
   for (MPI_Comm* comm : {&c.to_coupler, &c.to_sph, &c.to_fe, &c.app})
     if (*comm != MPI_COMM_NULL) MPI_Comm_free(comm);
   if (c.owns_mpi) {
-    int finalised = 0;
-    MPI_Finalized(&finalised);
     if (!finalised) MPI_Finalize();
     c.owns_mpi = false;
   }

@@ -12,11 +12,13 @@
 //     stiffness: 1.0e6     # k, N/m^4 (force per volume per depth)
 //     surface: 0.95        # s, m (up axis: y in 2D, z in 3D)
 //     busy_s: 0.0          # wall seconds of busy computing per window (a stand-in for the SPH step)
+//     linger_s: 0.0        # seconds of sleep after the run, before finalize() (writing final output)
 //     fault: {window: 5, rank: 0, mode: kill}   # optional (see adapters/fake_fe/fault.hpp)
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -35,11 +37,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   coupling::Participant p(coupling::Role::sph, case_file, argc, argv);
-  double dt = 0, dt_variation = 0, stiffness = 0, surface = 0, busy_s = 0;
+  double dt = 0, dt_variation = 0, stiffness = 0, surface = 0, busy_s = 0, linger_s = 0;
   fake::Fault fault;
   try {
     const auto s = common::CaseNode::load_file(case_file).map("fake_sph");
-    s.allow_keys({"dt", "dt_variation", "stiffness", "surface", "busy_s", "fault"});
+    s.allow_keys({"dt", "dt_variation", "stiffness", "surface", "busy_s", "linger_s", "fault"});
+    linger_s = s.real_or("linger_s", 0.0, common::Bounds::closed(0.0, 10.0));
     busy_s = s.real_or("busy_s", 0.0, common::Bounds::closed(0.0, 10.0));
     dt = s.real("dt", common::Bounds::positive());
     dt_variation = s.real_or("dt_variation", 0.0, common::Bounds::closed(0.0, 0.9));
@@ -98,6 +101,7 @@ int main(int argc, char** argv) {
     s["metrics"] = common::metrics_to_json(metrics);
     common::write_text_atomic(out_dir + "/summary.json", s.dump(2) + "\n");
   }
+  if (linger_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(linger_s));
   p.finalize(work_previous);
   return 0;
 }

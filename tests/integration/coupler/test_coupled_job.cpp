@@ -220,3 +220,14 @@ TEST(CoupledJob, FeWithTwoRanksGetsTheForcesOnEveryRank) {
   EXPECT_EQ(fe["ranks"], 2);
   EXPECT_EQ(fe["sub_steps"], read_json(dir + "/coupler/summary.json")["n_sub"]["total_fe_steps"]);
 }
+
+TEST(CoupledJob, WaitingForTheOthersToFinishDoesNotBurnACore) {
+  // SPH spends 1.5 s after the run (its final output) before finalize(); the FE, done, waits meanwhile.
+  const std::string dir = test_dir("finalize_no_spin");
+  const std::string c = write_file(dir + "/case.yaml", fake_case("", ", linger_s: 1.5", "{window_timeout_s: 10}", 0.002));
+  const JobResult r = run_fake_job(dir, c);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto f = read_json(dir + "/fe/finalize.json");
+  EXPECT_GT(f["wall_s"].get<double>(), 1.0);
+  EXPECT_LT(f["cpu_s"].get<double>(), 0.25 * f["wall_s"].get<double>()) << f.dump();
+}

@@ -31,7 +31,8 @@ struct JobComms {
 /// ranks, is reported on stderr and the job is aborted (every rank sees the same layout).
 JobComms connect(Role role, int* argc, char*** argv);
 
-/// Frees the communicators and, if connect() started MPI, finalises it.
+/// Meets every other program of the job in a sleeping barrier, frees the communicators and, if
+/// connect() started MPI, finalises it. Every program of the job must call it once at its end.
 void disconnect(JobComms& comms);
 
 /// Prints "wavestrike-coupling: ROLE rank R, window W: REASON" on stderr, tells the other side of
