@@ -160,7 +160,7 @@ SphCase load_sph_case(const std::string& path) { return parse_sph_case(CaseNode:
 
 SphCase parse_sph_case(const CaseNode& root) {
   std::vector<std::string> top{"name",  "dimension", "time",   "fluid",  "numerics",
-                               "geometry", "motions", "relaxation", "checks", "analysis"};
+                               "geometry", "motions", "relaxation", "checks", "analysis", "contact"};
   for (const auto& k : foreign_top_level_keys()) top.push_back(k);
   root.allow_keys(top);
 
@@ -280,6 +280,9 @@ SphCase parse_sph_case(const CaseNode& root) {
   }
 
   c.contact = parse_contact(root, c.dp);
+  c.coupled = root.has("structure");
+  if (c.coupled && !c.contact.enabled)
+    root.fail("contact", "a case with a structure needs a contact section (stiffness, exponent, dp_avg)");
   if (c.contact.enabled && c.contact.dp_avg >= 2 * c.h())
     root.map("contact").fail("dp_avg", "must be below the kernel support 2h = " + std::to_string(2 * c.h()) + " m");
 
