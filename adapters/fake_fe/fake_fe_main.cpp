@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
   }
   nlohmann::json s;
   s["program"] = "wavestrike-fake-fe";
-  s["status"] = "completed";
+  s["status"] = "ok";
   s["windows"] = windows;
   s["sub_steps"] = sub_steps;
   s["outputs"] = outputs;

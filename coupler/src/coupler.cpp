@@ -354,7 +354,7 @@ void Run::finish() {
   s["case"] = case_.name;
   s["case_file"] = case_.file;
   s["case_hash"] = hex(case_hash_);
-  s["status"] = "completed";
+  s["status"] = "ok";
   s["backend"] = case_.backend;
   s["dim"] = setup_.dim;
   s["interface_nodes"] = setup_.node_ids.size();

@@ -25,12 +25,13 @@ nlohmann::json combine_summaries(const CouplingCase& c, const LaunchPlan& plan, 
   const nlohmann::json sph = read_or_null(plan.sph_out + "/summary.json");
   const nlohmann::json fe = read_or_null(plan.fe_out + "/summary.json");
   bool all_completed = exit_code == 0;
-  for (const auto* s : {&coupler, &sph, &fe}) all_completed = all_completed && at_or_null(*s, "status") == "completed";
+  // "ok" is every wavestrike program's status of a run that finished (sph, fe, coupler).
+  for (const auto* s : {&coupler, &sph, &fe}) all_completed = all_completed && at_or_null(*s, "status") == "ok";
 
   nlohmann::json j;
   j["case"] = c.name;
   j["case_file"] = c.file;
-  j["status"] = all_completed ? "completed" : "failed";
+  j["status"] = all_completed ? "ok" : "failed";
   j["exit_code"] = exit_code;
   j["backend"] = c.backend;
   j["sph_ranks"] = plan.sph_ranks;

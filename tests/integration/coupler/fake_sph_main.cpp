@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   if (p.rank() == 0) {
     nlohmann::json s;
     s["program"] = "wavestrike-fake-sph";
-    s["status"] = "completed";
+    s["status"] = "ok";
     s["ranks"] = p.size();
     s["windows"] = windows;
     s["relaxation_windows"] = relaxation_windows;

@@ -44,7 +44,7 @@ TEST(CoupledJob, WindowsAdvanceToTheEndTimeExactly) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   const auto summary = read_json(dir + "/coupler/summary.json");
-  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_EQ(summary["status"], "ok");
   EXPECT_EQ(summary["t_end_ticks"].get<std::int64_t>(), SimClock::to_ticks_nearest(0.01));
   EXPECT_EQ(summary["sph_ranks"], 2);
   const auto windows = summary["windows"].get<std::int64_t>();

@@ -29,7 +29,7 @@ TEST(Launcher, RunsTheJobAndWritesTheCombinedSummary) {
   const JobResult r = launch(dir, c, 2);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = read_json(dir + "/out/summary.json");
-  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(s["status"], "ok");
   EXPECT_EQ(s["windows"], 50);  // 0.005 s / 1e-4 s
   EXPECT_EQ(s["mean_n_sub"], 5.0);  // 1e-4 / 2e-5
   EXPECT_EQ(s["sph_ranks"], 2);

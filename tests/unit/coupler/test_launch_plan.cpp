@@ -103,11 +103,11 @@ TEST(RunSummary, CombinesTheParticipantsSummaries) {
   std::filesystem::remove_all(dir);
   for (const char* d : {"coupler", "sph", "fe"}) std::filesystem::create_directories(dir / d);
   std::ofstream(dir / "coupler/summary.json")
-      << R"({"status":"completed","windows":120,"t_end":0.5,"n_sub":{"mean":6.5,"max":9},
+      << R"({"status":"ok","windows":120,"t_end":0.5,"n_sub":{"mean":6.5,"max":9},
             "wall":{"sph":{"compute_s":3.0,"wait_s":1.0},"fe":{"compute_s":2.0,"wait_s":2.5},
                     "coupler":{"wait_for_sph_s":2.0,"wait_for_fe_s":1.5,"work_per_window_us":40}},
             "energy":{"work_structure_J":-1.5}})";
-  std::ofstream(dir / "sph/summary.json") << R"({"status":"completed","metrics":{"peak_pressure":{"value":1e5}}})";
+  std::ofstream(dir / "sph/summary.json") << R"({"status":"ok","metrics":{"peak_pressure":{"value":1e5}}})";
   // fe wrote nothing (it crashed)
   LaunchOptions o = options(1, 2);
   o.out_dir = dir.string();
@@ -124,8 +124,8 @@ TEST(RunSummary, CombinesTheParticipantsSummaries) {
   EXPECT_EQ(j["metrics"]["sph"]["peak_pressure"]["value"], 1e5);
   EXPECT_TRUE(j["metrics"]["fe"].is_null());
   EXPECT_EQ(j["wall_time_s"], 12.5);
-  std::ofstream(dir / "fe/summary.json") << R"({"status":"completed","metrics":{}})";
-  EXPECT_EQ(combine_summaries(c, p, 0, 1.0)["status"], "completed");
+  std::ofstream(dir / "fe/summary.json") << R"({"status":"ok","metrics":{}})";
+  EXPECT_EQ(combine_summaries(c, p, 0, 1.0)["status"], "ok");
   EXPECT_EQ(combine_summaries(c, p, 3, 1.0)["status"], "failed");
   std::filesystem::remove_all(dir);
 }

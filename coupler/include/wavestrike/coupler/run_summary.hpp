@@ -12,7 +12,7 @@
 namespace wavestrike::coupler {
 
 /// Reads the three summaries under plan's folders (a missing or unreadable one is null) and combines
-/// them. status: "completed" when exit_code is 0 and every summary says so, else "failed".
+/// them. status: "ok" when exit_code is 0 and every summary says "ok", else "failed".
 nlohmann::json combine_summaries(const CouplingCase& c, const LaunchPlan& plan, int exit_code, double wall_s);
 
 }  // namespace wavestrike::coupler
