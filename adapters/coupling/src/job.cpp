@@ -16,6 +16,8 @@ namespace {
 // Tags of MPI_Intercomm_create, one per link, so the coupler can build both without crosstalk.
 constexpr int kTagLinkSph = 4101;
 constexpr int kTagLinkFe = 4102;
+// Programs reach the start-up at different times (each loads its case first); generous.
+constexpr double kStartupTimeout_s = 600.0;
 
 [[noreturn]] void bad_layout(int world_rank, const std::string& problem) {
   if (world_rank == 0) {
@@ -52,7 +54,25 @@ JobComms connect(Role role, int* argc, char*** argv) {
   // Every rank learns the whole layout, so every rank reaches the same verdict on a bad job line.
   const int mine = static_cast<int>(role);
   std::vector<int> roles(static_cast<std::size_t>(c.world_size));
-  MPI_Allgather(&mine, 1, MPI_INT, roles.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  // Non-blocking, with sleeps: a program that is slow to get here (long set-up before its
+  // Participant) must not make the others spin a core in a blocking collective.
+  MPI_Request request;
+  MPI_Iallgather(&mine, 1, MPI_INT, roles.data(), 1, MPI_INT, MPI_COMM_WORLD, &request);
+  const double deadline = MPI_Wtime() + kStartupTimeout_s;
+  for (Backoff backoff;;) {
+    int done = 0;
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) break;
+    if (MPI_Wtime() > deadline) {
+      std::fprintf(stderr,
+                   "wavestrike-coupling: %s (world rank %d): not every program of the job reached its coupling "
+                   "start-up within %.0f s\n",
+                   role_name(role), c.world_rank, kStartupTimeout_s);
+      std::fflush(stderr);
+      MPI_Abort(MPI_COMM_WORLD, common::kExitRunFailed);
+    }
+    backoff.sleep();
+  }
   int n_coupler = 0, first_coupler = -1, first_sph = -1, first_fe = -1;
   for (int r = 0; r < c.world_size; ++r) {
     const int v = roles[static_cast<std::size_t>(r)];
@@ -93,11 +113,24 @@ JobComms connect(Role role, int* argc, char*** argv) {
 }
 
 void disconnect(JobComms& c) {
+  // MPI_Finalize synchronises the whole job and spins while it waits; a program that ends first (the
+  // FE, while SPH still writes its last fields) would burn a core in it. Meet in a non-blocking
+  // barrier with sleeps first, so the blocking part is short. Every program of the job calls
+  // disconnect() (through Participant::finalize() or the coupler's main), so the barrier matches.
+  int finalised = 0;
+  MPI_Finalized(&finalised);
+  if (!finalised) {
+    MPI_Request request;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    const double deadline = MPI_Wtime() + kStartupTimeout_s;
+    int done = 0;
+    for (Backoff backoff; !done && MPI_Wtime() < deadline; backoff.sleep())
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (!done) MPI_Request_free(&request);
+  }
   for (MPI_Comm* comm : {&c.to_coupler, &c.to_sph, &c.to_fe, &c.app})
     if (*comm != MPI_COMM_NULL) MPI_Comm_free(comm);
   if (c.owns_mpi) {
-    int finalised = 0;
-    MPI_Finalized(&finalised);
     if (!finalised) MPI_Finalize();
     c.owns_mpi = false;
   }

@@ -44,7 +44,7 @@ TEST(CoupledJob, WindowsAdvanceToTheEndTimeExactly) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   const auto summary = read_json(dir + "/coupler/summary.json");
-  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_EQ(summary["status"], "ok");
   EXPECT_EQ(summary["t_end_ticks"].get<std::int64_t>(), SimClock::to_ticks_nearest(0.01));
   EXPECT_EQ(summary["sph_ranks"], 2);
   const auto windows = summary["windows"].get<std::int64_t>();
@@ -208,4 +208,26 @@ TEST(CoupledJob, WaitingDoesNotBurnACore) {
   EXPECT_LT(cpu, 0.25 * wall) << "coupler CPU " << cpu << " s over " << wall << " s wall";
   // The FE waited most of the time: its wait time is measured, and is most of its wall time.
   EXPECT_GT(s["wall"]["fe"]["wait_s"].get<double>(), 0.8);
+}
+
+TEST(CoupledJob, FeWithTwoRanksGetsTheForcesOnEveryRank) {
+  const std::string dir = test_dir("fe_two_ranks");
+  const std::string c = write_file(dir + "/case.yaml", fake_case("", "", "{window_timeout_s: 10}", 0.002));
+  const JobResult r = run_fake_job(dir, c, 1, "", 2);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_contains(r, "fe (2 ranks)");
+  const auto fe = read_json(dir + "/fe/summary.json");
+  EXPECT_EQ(fe["ranks"], 2);
+  EXPECT_EQ(fe["sub_steps"], read_json(dir + "/coupler/summary.json")["n_sub"]["total_fe_steps"]);
+}
+
+TEST(CoupledJob, WaitingForTheOthersToFinishDoesNotBurnACore) {
+  // SPH spends 1.5 s after the run (its final output) before finalize(); the FE, done, waits meanwhile.
+  const std::string dir = test_dir("finalize_no_spin");
+  const std::string c = write_file(dir + "/case.yaml", fake_case("", ", linger_s: 1.5", "{window_timeout_s: 10}", 0.002));
+  const JobResult r = run_fake_job(dir, c);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto f = read_json(dir + "/fe/finalize.json");
+  EXPECT_GT(f["wall_s"].get<double>(), 1.0);
+  EXPECT_LT(f["cpu_s"].get<double>(), 0.25 * f["wall_s"].get<double>()) << f.dump();
 }
