@@ -6,6 +6,7 @@ add_library(wavestrike_fe
   src/materials/j2.cpp
   src/elements/truss.cpp
   src/elements/beam2d.cpp
+  src/elements/shell_bt.cpp
   src/rigid/rigid_body.cpp
   src/model_builder.cpp
   src/solver.cpp)

@@ -2,6 +2,7 @@
 // slaved surface nodes, boundary conditions, loads, springs and the contact interface.
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -277,7 +278,12 @@ Model<D> build_model(const CaseSpec& spec) {
   // Characteristic size for merging line-mesh end nodes with existing nodes.
   Real size = 1e-3;
   for (const auto& p : spec.parts) {
-    if (p.kind == PartSpec::Kind::rigid) continue;
+    if (p.kind == PartSpec::Kind::shell) {
+      Real d = 0;
+      for (int i = 0; i < 3; ++i) d += std::pow(p.plate_edge1[i], 2) + std::pow(p.plate_edge2[i], 2);
+      size = std::max(size, std::sqrt(d));
+    }
+    if (p.kind == PartSpec::Kind::rigid || p.kind == PartSpec::Kind::shell) continue;
     Real d = 0;
     for (int i = 0; i < 3; ++i) d += std::pow(p.line.to[i] - p.line.from[i], 2);
     size = std::max(size, std::sqrt(d));
@@ -359,10 +365,66 @@ Model<D> build_model(const CaseSpec& spec) {
     m.bodies.push_back(b);
   }
 
+  // Shell plates (3D).
+  std::map<std::string, int> shell_material;
+  for (std::size_t pi = 0; pi < spec.parts.size(); ++pi) {
+    const auto& p = spec.parts[pi];
+    if (p.kind != PartSpec::Kind::shell) continue;
+    if constexpr (D == 3) {
+      const MaterialSpec& mat = material_of(p.material);
+      int mat_id;
+      auto it = shell_material.find(p.material);
+      if (it != shell_material.end()) {
+        mat_id = it->second;
+      } else {
+        m.shells.materials.push_back(
+            mat.kind == MaterialSpec::Kind::elastic
+                ? J2Material::elastic(mat.youngs_modulus, mat.poisson_ratio)
+                : J2Material::with_hardening(mat.youngs_modulus, mat.poisson_ratio,
+                                             mat.curve_stress.empty() ? Hardening(mat.yield_stress, mat.hardening_modulus)
+                                                                      : Hardening(mat.curve_plastic_strain, mat.curve_stress)));
+        mat_id = static_cast<int>(m.shells.materials.size()) - 1;
+        shell_material[p.material] = mat_id;
+      }
+      const V c0 = to_vec<3>(p.plate_corner), d1 = to_vec<3>(p.plate_edge1), d2 = to_vec<3>(p.plate_edge2);
+      const int n1 = p.plate_n1, n2 = p.plate_n2;
+      std::vector<int> ids((n1 + 1) * (n2 + 1));
+      for (int j = 0; j <= n2; ++j)
+        for (int i = 0; i <= n1; ++i) {
+          const V pt = c0 + d1 * (Real(i) / n1) + d2 * (Real(j) / n2);
+          int id = find_existing(pt);
+          if (id < 0) id = m.add_node(pt, static_cast<int>(pi), true);
+          m.has_rotation[id] = 1;
+          ids[j * (n1 + 1) + i] = id;
+        }
+      std::vector<Real> trib(ids.size(), 0.0);
+      for (int j = 0; j < n2; ++j)
+        for (int i = 0; i < n1; ++i) {
+          const std::array<int, 4> q{ids[j * (n1 + 1) + i], ids[j * (n1 + 1) + i + 1], ids[(j + 1) * (n1 + 1) + i + 1],
+                                     ids[(j + 1) * (n1 + 1) + i]};
+          m.shells.add(q, mat_id, p.thickness, p.integration_points, mat.density, p.hourglass, static_cast<int>(pi));
+          const Real area0 = 0.5 * (m.x0[q[2]] - m.x0[q[0]]).cross(m.x0[q[3]] - m.x0[q[1]]).norm();
+          const std::size_t e = m.shells.size() - 1;
+          const Real mn = m.shells.node_mass(e, area0);
+          for (int k = 0; k < 4; ++k) {
+            m.mass[q[k]] += mn;
+            m.rot_inertia[q[k]] += ShellSet::node_rotary_inertia(mn, p.thickness, area0);
+          }
+          const int corner[4] = {j * (n1 + 1) + i, j * (n1 + 1) + i + 1, (j + 1) * (n1 + 1) + i + 1, (j + 1) * (n1 + 1) + i};
+          for (int k = 0; k < 4; ++k) trib[corner[k]] += 0.25 * area0;
+        }
+      if (p.contact)
+        for (std::size_t k = 0; k < ids.size(); ++k) {
+          m.interface_nodes.push_back(ids[k]);
+          m.interface_area.push_back(trib[k]);
+        }
+    }
+  }
+
   // Line meshes: cables and beams.
   for (std::size_t pi = 0; pi < spec.parts.size(); ++pi) {
     const auto& p = spec.parts[pi];
-    if (p.kind == PartSpec::Kind::rigid) continue;
+    if (p.kind == PartSpec::Kind::rigid || p.kind == PartSpec::Kind::shell) continue;
     const int part_id = static_cast<int>(pi);
     const MaterialSpec& mat = material_of(p.material);
     const V a = to_vec<D>(p.line.from), b = to_vec<D>(p.line.to);
@@ -462,7 +524,7 @@ Model<D> build_model(const CaseSpec& spec) {
         }
       }
       if (p.contact) {
-        const Real trib = l0 * p.width;
+        const Real trib = l0;  // 2D: per unit depth, as for rigid polygons
         for (int k = 0; k <= ne; ++k) {
           m.interface_nodes.push_back(ids[k]);
           m.interface_area.push_back((k == 0 || k == ne) ? 0.5 * trib : trib);
@@ -526,9 +588,11 @@ Model<D> build_model(const CaseSpec& spec) {
   // Node -> element adjacency (fixed order: trusses then beams, by element id).
   std::vector<std::vector<int>> adj(m.nodes());
   for (std::size_t e = 0; e < m.trusses.size(); ++e)
-    for (int end = 0; end < 2; ++end) adj[m.trusses.nodes[e][end]].push_back(static_cast<int>(e) * 4 + end * 2 + 0);
+    for (int end = 0; end < 2; ++end) adj[m.trusses.nodes[e][end]].push_back(static_cast<int>(e) * 16 + end * 4 + 0);
   for (std::size_t e = 0; e < m.beams.size(); ++e)
-    for (int end = 0; end < 2; ++end) adj[m.beams.nodes[e][end]].push_back(static_cast<int>(e) * 4 + end * 2 + 1);
+    for (int end = 0; end < 2; ++end) adj[m.beams.nodes[e][end]].push_back(static_cast<int>(e) * 16 + end * 4 + 1);
+  for (std::size_t e = 0; e < m.shells.size(); ++e)
+    for (int end = 0; end < 4; ++end) adj[m.shells.nodes[e][end]].push_back(static_cast<int>(e) * 16 + end * 4 + 2);
   m.adjacency_start.assign(1, 0);
   for (const auto& a : adj) {
     m.adjacency.insert(m.adjacency.end(), a.begin(), a.end());

@@ -12,9 +12,9 @@ namespace wavestrike::fe {
 using common::SimClock;
 
 Real Energies::balance_error() const {
-  const Real imbalance = kinetic + internal + damping_work - external_work - initial;
+  const Real imbalance = kinetic + internal + hourglass + damping_work - external_work - initial;
   const Real scale = std::max({std::abs(kinetic), std::abs(internal), std::abs(external_work), std::abs(initial),
-                               std::abs(damping_work)});
+                               std::abs(damping_work), std::abs(hourglass)});
   return scale > 1e-300 ? std::abs(imbalance) / scale : 0.0;
 }
 
@@ -73,8 +73,13 @@ Real Solver<D>::kinetic_energy_half() const {
 template <int D>
 void Solver<D>::reset_energy_baseline() {
   auto& e = energies_;
-  Real internal = 0, plastic = 0;
+  Real internal = 0, plastic = 0, hourglass = 0;
   for (std::size_t i = 0; i < model_.trusses.size(); ++i) internal += model_.trusses.strain_energy[i];
+  for (std::size_t i = 0; i < model_.shells.size(); ++i) {
+    internal += model_.shells.strain_energy[i];
+    plastic += model_.shells.plastic_work[i];
+    hourglass += model_.shells.hourglass_energy[i];
+  }
   for (std::size_t i = 0; i < model_.beams.size(); ++i) {
     internal += model_.beams.strain_energy[i];
     plastic += model_.beams.plastic_work[i];
@@ -83,8 +88,9 @@ void Solver<D>::reset_energy_baseline() {
   e.kinetic = ke_half_;
   e.internal = internal;
   e.plastic = plastic;
+  e.hourglass = hourglass;
   e.external_work = e.interface_work = e.damping_work = 0;
-  e.initial = e.kinetic + e.internal;
+  e.initial = e.kinetic + e.internal + e.hourglass;
   damping_acc_ = 0;
   damper_baseline_ = 0;
   for (const auto& s : model_.springs) damper_baseline_ += s.damper_work;
@@ -114,6 +120,7 @@ void Solver<D>::compute_forces(double t) {
   auto& m = model_;
   m.trusses.compute(m.x, m.v);
   if constexpr (D == 2) m.beams.compute(m.x, m.rot);
+  if constexpr (D == 3) m.shells.compute(m.x, m.v, m.omega, dt_prev_);
   // Gather element forces per node in the fixed adjacency order: the result does not depend on threads.
   const long nn = static_cast<long>(m.nodes());
 #pragma omp parallel for schedule(static) if (nn > kParallelMin)
@@ -121,13 +128,17 @@ void Solver<D>::compute_forces(double t) {
     typename Model_::V f = Model_::V::Zero();
     typename Model_::W mo = Model_::W::Zero();
     for (int k = m.adjacency_start[n]; k < m.adjacency_start[n + 1]; ++k) {
-      const int code = m.adjacency[k], e = code >> 2, end = (code >> 1) & 1, kind = code & 1;
+      const int code = m.adjacency[k], e = code >> 4, end = (code >> 2) & 3, kind = code & 3;
       if (kind == 0) {
         f += end ? m.trusses.force_b[e] : typename Model_::V(-m.trusses.force_b[e]);
       } else if constexpr (D == 2) {
         const auto& fe = m.beams.force[e];
         f += Vec<2>(fe[3 * end], fe[3 * end + 1]);
         mo[0] += fe[3 * end + 2];
+      } else {
+        const auto& fe = m.shells.force[e];
+        f += Vec<3>(fe[6 * end], fe[6 * end + 1], fe[6 * end + 2]);
+        mo += Vec<3>(fe[6 * end + 3], fe[6 * end + 4], fe[6 * end + 5]);
       }
     }
     m.f_int[n] = f;
@@ -195,6 +206,12 @@ void Solver<D>::update_stable_step() {
       elem = static_cast<int>(e);
       kind = "beam";
     }
+  for (std::size_t e = 0; e < m.shells.size(); ++e)
+    if (m.shells.stable_dt[e] < dt) {
+      dt = m.shells.stable_dt[e];
+      elem = static_cast<int>(e);
+      kind = "shell";
+    }
   auto node_mass = [&](int n) { return m.body[n] >= 0 ? m.bodies[m.body[n]].mass : m.mass[n]; };
   for (std::size_t i = 0; i < m.springs.size(); ++i) {
     const auto& s = m.springs[i];
@@ -244,6 +261,11 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // failure checks on the elements (NaN, collapsed)
   for (std::size_t e = 0; e < m.trusses.size(); ++e)
     if (!std::isfinite(m.trusses.axial_force[e])) throw SolverFailure("truss", e, t, "non-finite axial force");
+  for (std::size_t e = 0; e < m.shells.size(); ++e) {
+    if (m.shells.status[e]) throw SolverFailure("shell", e, t, "inverted or degenerate element (area <= 0)");
+    if (!std::isfinite(m.shells.force[e][0]) || !std::isfinite(m.shells.force[e][3]))
+      throw SolverFailure("shell", e, t, "non-finite internal force");
+  }
   for (std::size_t e = 0; e < m.beams.size(); ++e) {
     if (!std::isfinite(m.beams.axial_force[e]) || !std::isfinite(m.beams.force[e][2]))
       throw SolverFailure("beam", e, t, "non-finite internal force");
@@ -404,8 +426,13 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   }
 
   // ---- energies at t^n ----
-  Real internal = 0, plastic = 0, damper = 0;
+  Real internal = 0, plastic = 0, damper = 0, hourglass = 0;
   for (std::size_t i = 0; i < m.trusses.size(); ++i) internal += m.trusses.strain_energy[i];
+  for (std::size_t i = 0; i < m.shells.size(); ++i) {
+    internal += m.shells.strain_energy[i];
+    plastic += m.shells.plastic_work[i];
+    hourglass += m.shells.hourglass_energy[i];
+  }
   for (std::size_t i = 0; i < m.beams.size(); ++i) {
     internal += m.beams.strain_energy[i];
     plastic += m.beams.plastic_work[i];
@@ -421,6 +448,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   energies_.kinetic = ke_cross;
   energies_.internal = internal;
   energies_.plastic = plastic;
+  energies_.hourglass = hourglass;
   energies_.external_work += w_ext;
   energies_.interface_work += w_if;
   damping_acc_ += w_damp;
@@ -441,7 +469,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   for (std::size_t n = 0; n < m.nodes(); ++n)
     if (!m.x[n].allFinite()) {
       int elem = -1;
-      if (m.adjacency_start[n + 1] > m.adjacency_start[n]) elem = m.adjacency[m.adjacency_start[n]] >> 2;
+      if (m.adjacency_start[n + 1] > m.adjacency_start[n]) elem = m.adjacency[m.adjacency_start[n]] >> 4;
       throw SolverFailure("node", static_cast<long long>(n), t,
                           "non-finite position (first attached element " + std::to_string(elem) + ")");
     }
@@ -593,7 +621,7 @@ void Solver<D>::write_restart(const std::string& path) const {
   d.integers["dimension"] = {D};
   d.integers["counts"] = {static_cast<std::int64_t>(m.nodes()), static_cast<std::int64_t>(m.trusses.size()),
                           static_cast<std::int64_t>(m.beams.size()), static_cast<std::int64_t>(m.bodies.size()),
-                          static_cast<std::int64_t>(m.springs.size())};
+                          static_cast<std::int64_t>(m.springs.size()), static_cast<std::int64_t>(m.shells.size())};
   d.integers["clock"] = {ticks_, steps_, element_steps_, phase_ == Phase::relaxation ? 1 : 0};
   d.reals["scalars"] = {dt_prev_, ke_half_, damping_, energies_.kinetic, energies_.internal, energies_.plastic,
                         energies_.hourglass, energies_.external_work, energies_.interface_work,
@@ -617,6 +645,16 @@ void Solver<D>::write_restart(const std::string& path) const {
   d.reals["beam_fibre"] = {};
   for (const auto* a : {&m.beams.fibre_stress, &m.beams.fibre_strain, &m.beams.fibre_plastic, &m.beams.fibre_eps_bar})
     d.reals["beam_fibre"].insert(d.reals["beam_fibre"].end(), a->begin(), a->end());
+  d.reals["shell"] = {};
+  for (std::size_t e = 0; e < m.shells.size(); ++e) {
+    auto& o = d.reals["shell"];
+    o.push_back(m.shells.strain_energy[e]);
+    o.push_back(m.shells.plastic_work[e]);
+    o.push_back(m.shells.hourglass_energy[e]);
+    for (double q : m.shells.hourglass_force[e]) o.push_back(q);
+  }
+  d.reals["shell_stress"] = m.shells.stress;
+  d.reals["shell_eps_bar"] = m.shells.eps_bar;
   d.reals["body"] = {};
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     const auto& b = m.bodies[bi];
@@ -650,7 +688,7 @@ void Solver<D>::read_restart(const std::string& path) {
   if (d.integer_array("dimension").at(0) != D) fail("written by a " + std::to_string(d.integer_array("dimension")[0]) + "D case");
   const std::vector<std::int64_t> counts{static_cast<std::int64_t>(m.nodes()), static_cast<std::int64_t>(m.trusses.size()),
                                          static_cast<std::int64_t>(m.beams.size()), static_cast<std::int64_t>(m.bodies.size()),
-                                         static_cast<std::int64_t>(m.springs.size())};
+                                         static_cast<std::int64_t>(m.springs.size()), static_cast<std::int64_t>(m.shells.size())};
   if (d.integer_array("counts") != counts)
     fail("its mesh (nodes, trusses, beams, bodies, springs) does not match this case '" + spec_.name +
          "' (restart written for case '" + d.text("case") + "')");
@@ -705,6 +743,16 @@ void Solver<D>::read_restart(const std::string& path) {
   std::size_t i = 0;
   for (auto* a : {&m.beams.fibre_stress, &m.beams.fibre_strain, &m.beams.fibre_plastic, &m.beams.fibre_eps_bar})
     for (auto& v : *a) v = bf.at(i++);
+  const auto& sh = d.real_array("shell");
+  if (sh.size() != 8 * m.shells.size()) fail("shell state has the wrong size");
+  for (std::size_t e = 0; e < m.shells.size(); ++e) {
+    m.shells.strain_energy[e] = sh[8 * e];
+    m.shells.plastic_work[e] = sh[8 * e + 1];
+    m.shells.hourglass_energy[e] = sh[8 * e + 2];
+    for (int j = 0; j < 5; ++j) m.shells.hourglass_force[e][j] = sh[8 * e + 3 + j];
+  }
+  m.shells.stress = d.real_array("shell_stress");
+  m.shells.eps_bar = d.real_array("shell_eps_bar");
   const auto& bo = d.real_array("body");
   i = 0;
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {

@@ -218,7 +218,7 @@ PartSpec part(const CaseNode& n, int dim) {
   PartSpec p;
   p.where = where(n);
   p.name = n.text("name");
-  const auto type = n.choice("type", {"rigid", "cable", "beam"});
+  const auto type = n.choice("type", {"rigid", "cable", "beam", "shell"});
   if (type == "rigid") {
     p.kind = PartSpec::Kind::rigid;
     n.allow_keys({"name", "type", "shape", "mass", "inertia", "centre_of_gravity", "velocity",
@@ -274,8 +274,29 @@ PartSpec part(const CaseNode& n, int dim) {
     p.tension_only = n.boolean_or("tension_only", true);
     p.axial_damping = n.real_or("axial_damping", 0.05, Bounds::closed(0.0, 1.0));
     p.contact = false;  // DESIGN.md: cable nodes are never sent to the water
+  } else if (type == "shell") {
+    if (dim != 3) n.fail("type", "shells are 3D elements (allowed in 2D: rigid, cable, beam)");
+    p.kind = PartSpec::Kind::shell;
+    n.allow_keys({"name", "type", "material", "plate", "thickness", "integration_points", "hourglass", "contact"});
+    p.material = n.text("material");
+    const auto pl = n.map("plate");
+    pl.allow_keys({"corner", "edge1", "edge2", "elements"});
+    p.plate_corner = point(pl, "corner", 3);
+    p.plate_edge1 = point(pl, "edge1", 3);
+    p.plate_edge2 = point(pl, "edge2", 3);
+    const auto ne = pl.reals("elements", 2, Bounds::closed(1, 1e6));
+    if (ne[0] != std::floor(ne[0]) || ne[1] != std::floor(ne[1])) pl.fail("elements", "expected two integers");
+    p.plate_n1 = static_cast<int>(ne[0]);
+    p.plate_n2 = static_cast<int>(ne[1]);
+    const Point3 &a = p.plate_edge1, &b = p.plate_edge2;
+    const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+    if (!(std::sqrt(cx * cx + cy * cy + cz * cz) > 0)) pl.fail("edge2", "the edges must span a non-zero area");
+    p.thickness = n.real("thickness", Bounds::positive());
+    p.integration_points = static_cast<int>(n.integer_or("integration_points", 5, Bounds::closed(1, 9)));
+    p.hourglass = n.real_or("hourglass", 0.1, Bounds::closed(0.0, 1.0));
+    p.contact = n.boolean_or("contact", false);
   } else {
-    if (dim != 2) n.fail("type", "beams are 2D elements (allowed in 3D: rigid, cable)");
+    if (dim != 2) n.fail("type", "beams are 2D elements (allowed in 3D: rigid, cable, shell)");
     p.kind = PartSpec::Kind::beam;
     n.allow_keys({"name", "type", "material", "line", "thickness", "width", "integration_points",
                   "plane_strain", "contact"});

@@ -75,6 +75,39 @@ common::FieldFrame line_frame(const Solver<D>& s) {
 }
 
 template <int D>
+common::FieldFrame shell_frame(const Solver<D>& s) {
+  const auto& m = s.model();
+  common::FieldFrame f;
+  f.dim = D;
+  f.time = s.time();
+  f.topology = "Quadrilateral";
+  f.nodes_per_cell = 4;
+  std::vector<long> map(m.nodes(), -1);
+  std::vector<int> ids;
+  for (const auto& e : m.shells.nodes)
+    for (int k : e) {
+      if (map[k] < 0) {
+        map[k] = static_cast<long>(ids.size());
+        ids.push_back(k);
+      }
+      f.connectivity.push_back(map[k]);
+    }
+  common::Field disp{"displacement", 3, {}}, vel{"velocity", 3, {}};
+  for (int n : ids) {
+    for (int k = 0; k < D; ++k) f.points.push_back(m.x[n][k]);
+    for (int k = 0; k < 3; ++k) {
+      disp.values.push_back(k < D ? m.x[n][k] - m.x0[n][k] : 0.0);
+      vel.values.push_back(k < D ? m.v[n][k] : 0.0);
+    }
+  }
+  common::Field vm{"von_mises_stress", 1, m.shells.max_von_mises},
+      eps{"effective_plastic_strain", 1, m.shells.max_eps_bar};
+  f.point_fields = {disp, vel};
+  f.cell_fields = {vm, eps};
+  return f;
+}
+
+template <int D>
 common::FieldFrame rigid_frame(const Solver<D>& s) {
   const auto& m = s.model();
   common::FieldFrame f;
@@ -131,8 +164,9 @@ int run_case(const CaseSpec& spec, const Options& opt) {
   std::vector<double> relaxed(probes.size(), std::nan(""));
   std::vector<Series> series(probes.size());
   double max_balance_error = 0, relax_balance_error = 0;
-  std::unique_ptr<common::FieldSeriesWriter> lines, rigid;
-  const bool has_lines = solver.model().elements() > 0, has_rigid = !solver.model().bodies.empty();
+  std::unique_ptr<common::FieldSeriesWriter> lines, rigid, shells;
+  const bool has_lines = solver.model().trusses.size() + solver.model().beams.size() > 0,
+             has_rigid = !solver.model().bodies.empty(), has_shells = solver.model().shells.size() > 0;
   double next_field = -1;
   auto write_fields = [&] {
     if (!spec.write_fields) return;
@@ -141,6 +175,10 @@ int run_case(const CaseSpec& spec, const Options& opt) {
     if (has_lines) {
       if (!lines) lines = std::make_unique<common::FieldSeriesWriter>(dir, "structure");
       lines->write(line_frame(solver));
+    }
+    if (has_shells) {
+      if (!shells) shells = std::make_unique<common::FieldSeriesWriter>(dir, "shells");
+      shells->write(shell_frame(solver));
     }
     if (has_rigid) {
       if (!rigid) rigid = std::make_unique<common::FieldSeriesWriter>(dir, "rigid_nodes");

@@ -145,3 +145,36 @@ TEST(FeValidation, TurekHronCsm3) {
   EXPECT_NEAR(metric(s, "uy_frequency"), freq, 0.02 * freq);
   EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
 }
+
+namespace {
+// Shell strip of the 3D cantilever cases: L = 1 m, b = 0.05 m, t = 0.01 m, nu = 0 (EI = E b t^3 / 12).
+constexpr double kShellB = 0.05, kShellT = 0.01;
+constexpr double kShellI = kShellB * kShellT * kShellT * kShellT / 12;
+}  // namespace
+
+// Belytschko-Tsay shell strip: static tip deflection within 1 % of PL^3/(3EI), f1 within 2 % of
+// Euler-Bernoulli (FORMULAS.md 8a).
+TEST(FeValidation, CantileverShell3D) {
+  const auto s = run_case("fe_cantilever_shell_3d");
+  expect_all_pass(s);
+  const double delta = 1.0 / (3 * kE * kShellI);
+  EXPECT_NEAR(-metric(s, "static_tip_deflection"), delta, 0.01 * delta);
+  const double f1 = std::pow(1.875104, 2) / (2 * M_PI) * std::sqrt(kE * kShellI / (kRho * kShellB * kShellT));
+  EXPECT_NEAR(metric(s, "first_frequency"), f1, 0.02 * f1);
+  EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
+}
+
+// The shell strip under P L^2/EI = 3: within 2 % of the elastica table.
+TEST(FeValidation, CantileverElasticaShell3D) {
+  const auto s = run_case("fe_cantilever_elastica_shell_3d");
+  expect_all_pass(s);
+  const auto table =
+      wavestrike::common::CsvTable::read(kSource + "/cases/fe_cantilever_elastica_shell_3d/cantilever_elastica_tip_load.csv");
+  const auto load = table.column("P_L2_over_EI"), w = table.column("tip_vertical_deflection_over_L"),
+             u = table.column("tip_horizontal_shortening_over_L");
+  std::size_t row = 0;
+  while (row < load.size() && load[row] != 3.0) ++row;
+  ASSERT_LT(row, load.size());
+  EXPECT_NEAR(-metric(s, "tip_deflection_over_L"), w[row], 0.02 * w[row]);
+  EXPECT_NEAR(-metric(s, "tip_shortening_over_L"), u[row], 0.02 * u[row]);
+}

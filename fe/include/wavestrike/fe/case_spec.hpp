@@ -62,7 +62,7 @@ struct RigidShapeSpec {
 
 struct PartSpec {
   std::string name;
-  enum class Kind { rigid, cable, beam } kind = Kind::rigid;
+  enum class Kind { rigid, cable, beam, shell } kind = Kind::rigid;
   bool contact = false;
   std::string material;
   // cable / beam
@@ -73,6 +73,10 @@ struct PartSpec {
   double thickness = 0, width = 1.0;  ///< beam section (2D: width = out-of-plane depth)
   int integration_points = 5;          ///< through the thickness
   bool plane_strain = false;           ///< beam: E/(1 - nu^2) (elastic only)
+  // shell: a rectangular (parallelogram) plate corner + i edge1/n1 + j edge2/n2
+  Point3 plate_corner{}, plate_edge1{}, plate_edge2{};
+  int plate_n1 = 1, plate_n2 = 1;
+  double hourglass = 0.1;  ///< Belytschko-Tsay hourglass coefficient r
   // rigid
   RigidShapeSpec shape;
   double mass = 0;

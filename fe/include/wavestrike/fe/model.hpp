@@ -12,6 +12,7 @@
 #include "wavestrike/common/real.hpp"
 #include "wavestrike/fe/case_spec.hpp"
 #include "wavestrike/fe/elements/beam2d.hpp"
+#include "wavestrike/fe/elements/shell_bt.hpp"
 #include "wavestrike/fe/elements/truss.hpp"
 #include "wavestrike/fe/rigid/rigid_body.hpp"
 
@@ -61,7 +62,8 @@ struct Model {
   std::vector<CurveSpec> curves;
 
   TrussSet<D> trusses;
-  BeamSet beams;  ///< used only in 2D
+  BeamSet beams;    ///< used only in 2D
+  ShellSet shells;  ///< used only in 3D
   std::vector<RigidBody<D>> bodies;
   V gravity = V::Zero();
 
@@ -69,15 +71,15 @@ struct Model {
   std::vector<int> interface_nodes;
   std::vector<Real> interface_area;
 
-  // node -> element adjacency in fixed order, for the deterministic gather: entry = e * 4 + end * 2 + kind
-  // (kind 0 truss, 1 beam)
+  // node -> element adjacency in fixed order, for the deterministic gather: entry = e * 16 + end * 4 + kind
+  // (kind 0 truss, 1 beam, 2 shell)
   std::vector<int> adjacency_start, adjacency;
 
   std::vector<std::string> part_names;
   std::vector<int> part_kind;  ///< PartSpec::Kind as int
 
   std::size_t nodes() const { return x.size(); }
-  std::size_t elements() const { return trusses.size() + beams.size(); }
+  std::size_t elements() const { return trusses.size() + beams.size() + shells.size(); }
   int add_node(const V& p, int part, bool rotation);
 };
 

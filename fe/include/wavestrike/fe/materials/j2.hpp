@@ -21,6 +21,7 @@ class Hardening {
   Hardening(std::vector<Real> plastic_strain, std::vector<Real> stress);
 
   Real flow_stress(Real eps_p) const;
+  Real slope(Real eps_p) const;  ///< d sigma_bar / d eps_p on the segment holding eps_p
   /// Solves a - b x - sigma_bar(eps_p0 + x) = 0 for x >= 0, given a - sigma_bar(eps_p0) > 0, b > 0.
   Real solve_increment(Real a, Real b, Real eps_p0) const;
   Real initial_yield() const { return stress_.front(); }
@@ -45,6 +46,14 @@ struct J2Material {
   /// Uniaxial stress (beam fibres): sigma = E (eps - eps_p), |sigma| <= sigma_bar(eps_bar).
   /// `modulus` is the elastic modulus used (E, or E/(1 - nu^2) for elastic plane-strain beams).
   Real stress_1d(Real eps, Real& eps_plastic, Real& eps_bar, Real modulus) const;
+
+  /// Plane stress (shells), incremental: sigma = (s11, s22, s12) at t_n, d_eps = (de11, de22, dgamma12).
+  /// Elastic predictor, then the plane-stress return of Simo & Taylor (1986) (Simo & Hughes 1998, sec. 3.4):
+  /// in the coordinates a1 = (s11 + s22)/sqrt2, a2 = (s22 - s11)/sqrt2, a3 = s12 the return is a diagonal
+  /// scaling by 1/(1 + mu k_i) with k = (E/(2(1 - nu)), 3G, 3G), and mu solves the consistency condition
+  /// sigma_eq(mu) = sigma_bar(eps_bar + mu sigma_eq(mu)) (Newton, bracketed). Returns the plastic-strain
+  /// increment; updates sigma and eps_bar.
+  Real stress_plane(Real* sigma, const Real* d_eps, Real& eps_bar) const;
 };
 
 }  // namespace wavestrike::fe

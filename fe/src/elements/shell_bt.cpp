@@ -1,0 +1,216 @@
+#include "wavestrike/fe/elements/shell_bt.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+namespace wavestrike::fe {
+
+namespace {
+void gauss_points(int n, Real* z, Real* w) {
+  // Gauss-Legendre on [-1, 1] by Newton on P_n
+  if (n == 1) {
+    z[0] = 0;
+    w[0] = 2;
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    Real x = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0;
+    for (int it = 0; it < 100; ++it) {
+      Real p0 = 1, p1 = x;
+      for (int k = 2; k <= n; ++k) {
+        const Real p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (x * p1 - p0) / (x * x - 1);
+      const Real dx = p1 / dp;
+      x -= dx;
+      if (std::abs(dx) < 1e-16) break;
+    }
+    z[i] = x;
+    w[i] = 2 / ((1 - x * x) * dp * dp);
+  }
+}
+}  // namespace
+
+void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip, Real rho, Real hourglass,
+                   int part_id) {
+  nodes.push_back(n);
+  material.push_back(material_id);
+  points.push_back(nip);
+  part.push_back(part_id);
+  thickness.push_back(t);
+  density.push_back(rho);
+  hourglass_ratio.push_back(hourglass);
+  stress.insert(stress.end(), kMaxThickness * kStress, 0.0);
+  eps_bar.insert(eps_bar.end(), kMaxThickness, 0.0);
+  hourglass_force.push_back({});
+  strain_energy.push_back(0);
+  plastic_work.push_back(0);
+  hourglass_energy.push_back(0);
+  force.push_back({});
+  stable_dt.push_back(0);
+  max_eps_bar.push_back(0);
+  max_von_mises.push_back(0);
+  area.push_back(0);
+  status.push_back(0);
+}
+
+void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& v,
+                       const std::vector<Eigen::Matrix<Real, 3, 1>>& omega, Real dt) {
+  using V3 = Eigen::Vector3d;
+  const long n = static_cast<long>(nodes.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (long e = 0; e < n; ++e) {
+    const auto& nd = nodes[e];
+    const V3 x1 = x[nd[0]], x2 = x[nd[1]], x3 = x[nd[2]], x4 = x[nd[3]];
+    // co-rotational frame (Belytschko, Lin & Tsay 1984, eq. 2): e3 normal to the diagonals, e1 along 1-2
+    V3 e3 = (x3 - x1).cross(x4 - x2);
+    const Real n3 = e3.norm();
+    status[e] = 0;
+    if (!(n3 > 0)) {
+      status[e] = 1;
+      continue;
+    }
+    e3 /= n3;
+    V3 e1 = (x2 - x1) - (x2 - x1).dot(e3) * e3;
+    e1.normalize();
+    const V3 e2 = e3.cross(e1);
+    Eigen::Matrix3d rot;
+    rot.row(0) = e1;
+    rot.row(1) = e2;
+    rot.row(2) = e3;
+    const V3 xc = 0.25 * (x1 + x2 + x3 + x4);
+    Real xh[4], yh[4], vx[4], vy[4], vz[4], wx[4], wy[4];
+    for (int i = 0; i < 4; ++i) {
+      const V3 d = rot * (x[nd[i]] - xc);
+      xh[i] = d[0];
+      yh[i] = d[1];
+      const V3 vl = rot * v[nd[i]];
+      const V3 wl = rot * omega[nd[i]];
+      vx[i] = vl[0];
+      vy[i] = vl[1];
+      vz[i] = vl[2];
+      wx[i] = wl[0];
+      wy[i] = wl[1];
+    }
+    const Real a = 0.5 * ((xh[2] - xh[0]) * (yh[3] - yh[1]) + (xh[1] - xh[3]) * (yh[2] - yh[0]));
+    area[e] = a;
+    if (!(a > 0)) {
+      status[e] = 1;
+      continue;
+    }
+    const Real inv2a = 1 / (2 * a);
+    const Real b1[4] = {(yh[1] - yh[3]) * inv2a, (yh[2] - yh[0]) * inv2a, (yh[3] - yh[1]) * inv2a, (yh[0] - yh[2]) * inv2a};
+    const Real b2[4] = {(xh[3] - xh[1]) * inv2a, (xh[0] - xh[2]) * inv2a, (xh[1] - xh[3]) * inv2a, (xh[2] - xh[0]) * inv2a};
+    // mid-surface rates: membrane, curvature, transverse shear (BLT eqs. 5-7, one-point quadrature)
+    Real dxx = 0, dyy = 0, dxy = 0, kxx = 0, kyy = 0, kxy = 0, gxz = 0, gyz = 0;
+    for (int i = 0; i < 4; ++i) {
+      dxx += b1[i] * vx[i];
+      dyy += b2[i] * vy[i];
+      dxy += b2[i] * vx[i] + b1[i] * vy[i];
+      kxx += b1[i] * wy[i];
+      kyy -= b2[i] * wx[i];
+      kxy += b2[i] * wy[i] - b1[i] * wx[i];
+      gxz += b1[i] * vz[i] + 0.25 * wy[i];
+      gyz += b2[i] * vz[i] - 0.25 * wx[i];
+    }
+    const J2Material& mat = materials[material[e]];
+    const Real t = thickness[e], kappa_g = 5.0 / 6.0 * mat.shear_modulus;
+    Real zq[kMaxThickness], wq[kMaxThickness];
+    gauss_points(points[e], zq, wq);
+    Real nxx = 0, nyy = 0, nxy = 0, mxx = 0, myy = 0, mxy = 0, qx = 0, qy = 0;
+    Real energy = 0, plastic = 0, max_ep = 0, max_vm = 0;
+    for (int k = 0; k < points[e]; ++k) {
+      const Real z = 0.5 * t * zq[k], w = 0.5 * t * wq[k];  // [m]
+      Real* s = &stress[(static_cast<std::size_t>(e) * kMaxThickness + k) * kStress];
+      Real& ep = eps_bar[static_cast<std::size_t>(e) * kMaxThickness + k];
+      const Real de[3] = {(dxx + z * kxx) * dt, (dyy + z * kyy) * dt, (dxy + z * kxy) * dt};
+      const Real old[5] = {s[0], s[1], s[2], s[3], s[4]};
+      const Real ep_old = ep;
+      mat.stress_plane(s, de, ep);
+      s[3] += kappa_g * gxz * dt;
+      s[4] += kappa_g * gyz * dt;
+      // internal energy, trapezoidal in strain, per unit area
+      energy += w * (0.5 * (old[0] + s[0]) * de[0] + 0.5 * (old[1] + s[1]) * de[1] + 0.5 * (old[2] + s[2]) * de[2] +
+                     0.5 * (old[3] + s[3]) * gxz * dt + 0.5 * (old[4] + s[4]) * gyz * dt);
+      if (mat.plastic)
+        plastic += w * 0.5 * (mat.hardening.flow_stress(ep_old) + mat.hardening.flow_stress(ep)) * (ep - ep_old);
+      max_ep = std::max(max_ep, ep);
+      max_vm = std::max(max_vm, std::sqrt(s[0] * s[0] + s[1] * s[1] - s[0] * s[1] + 3 * s[2] * s[2]));
+      nxx += w * s[0];
+      nyy += w * s[1];
+      nxy += w * s[2];
+      mxx += w * z * s[0];
+      myy += w * z * s[1];
+      mxy += w * z * s[2];
+      qx += w * s[3];
+      qy += w * s[4];
+    }
+    strain_energy[e] += a * energy;
+    plastic_work[e] += a * plastic;
+    max_eps_bar[e] = max_ep;
+    max_von_mises[e] = max_vm;
+    // nodal internal forces and moments = d(power)/d(velocity), local frame
+    Real f[4][5];
+    for (int i = 0; i < 4; ++i) {
+      f[i][0] = a * (b1[i] * nxx + b2[i] * nxy);
+      f[i][1] = a * (b2[i] * nyy + b1[i] * nxy);
+      f[i][2] = a * (b1[i] * qx + b2[i] * qy);
+      f[i][3] = a * (-b2[i] * myy - b1[i] * mxy - 0.25 * qy);
+      f[i][4] = a * (b1[i] * mxx + b2[i] * mxy + 0.25 * qx);
+    }
+    // hourglass control, stiffness form (BLT eqs. 21-25): gamma = h - (h.x) b1 - (h.y) b2, h = (1,-1,1,-1)
+    const Real hx = xh[0] - xh[1] + xh[2] - xh[3], hy = yh[0] - yh[1] + yh[2] - yh[3];
+    Real gam[4];
+    const Real hsign[4] = {1, -1, 1, -1};
+    Real bb = 0;
+    for (int i = 0; i < 4; ++i) {
+      gam[i] = hsign[i] - hx * b1[i] - hy * b2[i];
+      bb += b1[i] * b1[i] + b2[i] * b2[i];
+    }
+    Real qd[5] = {0, 0, 0, 0, 0};
+    for (int i = 0; i < 4; ++i) {
+      qd[0] += gam[i] * vx[i];
+      qd[1] += gam[i] * vy[i];
+      qd[2] += gam[i] * vz[i];
+      qd[3] += gam[i] * wx[i];
+      qd[4] += gam[i] * wy[i];
+    }
+    const Real r = hourglass_ratio[e], ym = mat.youngs_modulus;
+    const Real cm = r * ym * t * a * bb / 8, cw = r * kappa_g * t * t * t * a * bb / 12,
+               ct = r * ym * t * t * t * a * bb / 192;
+    const Real coef[5] = {cm, cm, cw, ct, ct};
+    auto& q = hourglass_force[e];
+    Real hg_energy = 0;
+    for (int j = 0; j < 5; ++j) {
+      const Real q_old = q[j];
+      q[j] += coef[j] * qd[j] * dt;
+      hg_energy += 0.5 * (q_old + q[j]) * qd[j] * dt;
+    }
+    hourglass_energy[e] += hg_energy;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 5; ++j) f[i][j] += gam[i] * q[j];
+    // back to the global frame
+    auto& out = force[e];
+    for (int i = 0; i < 4; ++i) {
+      const V3 fg = rot.transpose() * V3(f[i][0], f[i][1], f[i][2]);
+      const V3 mg = rot.transpose() * V3(f[i][3], f[i][4], 0.0);
+      for (int k = 0; k < 3; ++k) {
+        out[6 * i + k] = fg[k];
+        out[6 * i + 3 + k] = mg[k];
+      }
+    }
+    // stable step (LS-DYNA): characteristic length = area / longest side, plate wave speed
+    Real lmax = 0;
+    for (int i = 0; i < 4; ++i) {
+      const int j = (i + 1) % 4;
+      lmax = std::max(lmax, std::hypot(xh[j] - xh[i], yh[j] - yh[i]));
+    }
+    const Real c = std::sqrt(ym / (density[e] * (1 - mat.poisson_ratio * mat.poisson_ratio)));
+    stable_dt[e] = a / lmax / c;
+  }
+}
+
+}  // namespace wavestrike::fe
