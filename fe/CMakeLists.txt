@@ -18,3 +18,8 @@ target_link_libraries(wavestrike_fe
 
 add_executable(wavestrike-fe main.cpp)
 target_link_libraries(wavestrike-fe PRIVATE wavestrike::fe wavestrike::build_flags)
+
+if(WAVESTRIKE_BUILD_BENCHMARKS)
+  add_executable(wavestrike-fe-bench bench/bench_shells.cpp)
+  target_link_libraries(wavestrike-fe-bench PRIVATE wavestrike::fe wavestrike::build_flags)
+endif()

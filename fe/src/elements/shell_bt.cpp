@@ -32,6 +32,17 @@ void gauss_points(int n, Real* z, Real* w) {
     w[i] = 2 / ((1 - x * x) * dp * dp);
   }
 }
+/// Gauss-Legendre points and weights for 1..kMaxThickness points, computed once (not per element and step).
+struct GaussTable {
+  Real z[ShellSet::kMaxThickness + 1][ShellSet::kMaxThickness], w[ShellSet::kMaxThickness + 1][ShellSet::kMaxThickness];
+  GaussTable() {
+    for (int n = 1; n <= ShellSet::kMaxThickness; ++n) gauss_points(n, z[n], w[n]);
+  }
+};
+const GaussTable& gauss_table() {
+  static const GaussTable table;
+  return table;
+}
 }  // namespace
 
 void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip, Real rho, Real hourglass,
@@ -61,6 +72,7 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
                        const std::vector<Eigen::Matrix<Real, 3, 1>>& omega, Real dt) {
   using V3 = Eigen::Vector3d;
   const long n = static_cast<long>(nodes.size());
+  (void)gauss_table();  // initialise outside the parallel region
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (long e = 0; e < n; ++e) {
     const auto& nd = nodes[e];
@@ -118,8 +130,8 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     }
     const J2Material& mat = materials[material[e]];
     const Real t = thickness[e], kappa_g = 5.0 / 6.0 * mat.shear_modulus;
-    Real zq[kMaxThickness], wq[kMaxThickness];
-    gauss_points(points[e], zq, wq);
+    const Real* zq = gauss_table().z[points[e]];
+    const Real* wq = gauss_table().w[points[e]];
     Real nxx = 0, nyy = 0, nxy = 0, mxx = 0, myy = 0, mxy = 0, qx = 0, qy = 0;
     Real energy = 0, plastic = 0, max_ep = 0, max_vm = 0;
     for (int k = 0; k < points[e]; ++k) {

@@ -178,3 +178,36 @@ TEST(FeValidation, CantileverElasticaShell3D) {
   EXPECT_NEAR(-metric(s, "tip_deflection_over_L"), w[row], 0.02 * w[row]);
   EXPECT_NEAR(-metric(s, "tip_shortening_over_L"), u[row], 0.02 * u[row]);
 }
+
+// Bad case files: exit 2, a message naming file, line and key (with the allowed values), nothing written.
+TEST(FeProgram, BadCaseFilesExit2AndWriteNothing) {
+  const std::string dir = std::string(WAVESTRIKE_TEST_OUT) + "/bad_cases";
+  std::filesystem::create_directories(dir);
+  struct Bad {
+    std::string name, text, expect;
+  };
+  const std::string head = "case: bad\ndimension: 2\ntime: {end: 1.0, output_interval: 0.1, max_step: 1.0e-3}\n";
+  const std::string body = "parts:\n  - {name: b, type: rigid, mass: 1.0, shape: {circle: {centre: [0, 0], radius: 1.0, node_spacing: 0.5}}}\n";
+  const std::vector<Bad> cases{
+      {"unknown_key", head + body + "gravty: [0, -9.81]\n", "bad_unknown_key.yaml:6: key 'gravty'"},
+      {"bad_choice", head + "parts:\n  - {name: b, type: solid, mass: 1.0}\n", "rigid, cable, beam, shell"},
+      {"negative_mass", head + "parts:\n  - {name: b, type: rigid, mass: -1.0, shape: {circle: {centre: [0, 0], radius: 1.0, node_spacing: 0.5}}}\n",
+       "key 'parts[0].mass'"},
+      {"no_node_at_point", head + body + "probes:\n  - {name: p, node: {at: [5, 5]}, quantity: velocity, component: x}\n",
+       "no node at this point"},
+      {"missing_time", "case: bad\ndimension: 2\n" + body, "key 'time'"},
+  };
+  for (const auto& c : cases) {
+    const std::string file = dir + "/bad_" + c.name + ".yaml", out = dir + "/out_" + c.name;
+    std::filesystem::remove_all(out);
+    std::ofstream(file) << c.text;
+    const std::string cmd = std::string(WAVESTRIKE_FE_EXE) + " " + file + " --out " + out + " > " + out + ".log 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 2) << c.name;
+    std::ifstream log(out + ".log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(c.expect), std::string::npos) << c.name << ": " << text;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.name << ": output written for a bad case";
+  }
+}
+

@@ -1,0 +1,58 @@
+// Shell element-steps per second (issue 3 benchmark; not a timed test). An elastic-plastic (J2) square plate
+// of n x n Belytschko-Tsay shells with 5 integration points, stretched by outward interface forces until it
+// yields, stepped at its stable step; 1 and 2 OpenMP threads. Prints a table; the time of the whole step
+// (element kernels, gather, nodal update, energies) counts.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/solver.hpp"
+
+using namespace wavestrike::fe;
+
+static double run(int n, int threads, long long& steps, double& plastic) {
+  omp_set_num_threads(threads);
+  // simply supported square plate (edges: z fixed) under a body load five times its yield-line collapse load
+  // (24 M0 / L^2, M0 = sigma_y t^2 / 4): it yields in bending within a few hundred steps
+  const std::string text = "case: bench\ndimension: 3\ntime: {end: 1.0, output_interval: 1.0}\ngravity: [0, 0, -2000.0]\n"
+                           "materials:\n  mild: {type: j2, density: 7850.0, youngs_modulus: 2.1e11, poisson_ratio: 0.3,"
+                           " yield_stress: 2.5e8, hardening_modulus: 1.0e9}\n"
+                           "parts:\n  - {name: plate, type: shell, material: mild, thickness: 0.002,\n"
+                           "     plate: {corner: [0, 0, 0], edge1: [1, 0, 0], edge2: [0, 1, 0], elements: [" +
+                           std::to_string(n) + ", " + std::to_string(n) + "]}}\n"
+                           "boundary:\n  - {box: {min: [0, 0, 0], max: [0, 1, 0]}, fix: [x, y, z]}\n"
+                           "  - {box: {min: [1, 0, 0], max: [1, 1, 0]}, fix: [z]}\n"
+                           "  - {box: {min: [0, 0, 0], max: [1, 0, 0]}, fix: [y, z]}\n"
+                           "  - {box: {min: [0, 1, 0], max: [1, 1, 0]}, fix: [z]}\n";
+  const auto spec = load_case_string(text, "bench.yaml");
+  Solver<3> s(spec);
+  const double dt = s.stable_time_step();
+  const long long elem = static_cast<long long>(s.model().elements());
+  steps = std::max<long long>(20, 1e7 / elem);  // ~1e7 element-steps per run (min 20 steps)
+  (void)dt;
+  for (int k = 0; k < 5; ++k) s.step_ticks(s.stable_step_ticks());  // warm-up
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long long k = 0; k < steps; ++k) s.step_ticks(s.stable_step_ticks());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  plastic = s.energies().plastic;
+  return elem * steps / wall;
+}
+
+int main() {
+  std::printf("# Belytschko-Tsay shells, J2 (linear hardening), 5 integration points; element-steps per second\n");
+  std::printf("%10s %8s %8s %16s %16s %12s\n", "elements", "threads", "steps", "elem-steps/s", "per thread", "plastic_J");
+  for (int n : {32, 100, 316}) {
+    for (int threads : {1, 2}) {
+      long long steps;
+      double plastic;
+      const double rate = run(n, threads, steps, plastic);
+      std::printf("%10d %8d %8lld %16.3e %16.3e %12.3e\n", n * n, threads, steps, rate, rate / threads, plastic);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
