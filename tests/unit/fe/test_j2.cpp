@@ -149,3 +149,35 @@ TEST(J2, ElasticUnloadingAfterYield) {
   const double s_back = mat.stress_1d(0.009, eps_p, ep, kE);
   EXPECT_NEAR(s_peak - s_back, kE * 0.001, 1e-6 * kE * 0.001);  // unloading is elastic
 }
+
+// Plane-stress return (shells): pure shear and equibiaxial stretching have closed forms. Pure shear:
+// tau = G (gamma - sqrt3 p) = sigma_bar(p)/sqrt3. Equibiaxial: sigma = E/(1 - nu) (eps - p/2) = sigma_bar(p)
+// (the flow direction P sigma is (1/2, 1/2, 0)). Tolerance 1e-8 relative, 1 and 10 increments.
+TEST_P(J2Paths, PlaneStressShearAndEquibiaxial) {
+  const auto [table, steps] = GetParam();
+  const Law& law = table ? kTable : kLinear;
+  const auto mat = make(law, table);
+  for (double gamma : {1e-3, 0.03, 0.15}) {
+    const double p = std::sqrt(3.0) * kG * gamma <= law(0)
+                         ? 0.0
+                         : bisect([&](double x) { return std::sqrt(3.0) * kG * (gamma - std::sqrt(3.0) * x) - law(x); }, gamma);
+    double sig[3] = {0, 0, 0}, ep = 0;
+    const double de[3] = {0, 0, gamma / steps};
+    for (int k = 0; k < steps; ++k) mat.stress_plane(sig, de, ep);
+    const double tau = kG * (gamma - std::sqrt(3.0) * p);
+    EXPECT_NEAR(sig[2], tau, 1e-8 * tau) << gamma;
+    EXPECT_NEAR(sig[0], 0.0, 1e-8 * tau);
+    EXPECT_NEAR(ep, p, 1e-8 * std::max(p, 1e-3));
+  }
+  for (double eps : {5e-4, 3e-3, 0.05}) {
+    const double c = kE / (1 - kNu);
+    const double p = c * eps <= law(0) ? 0.0 : bisect([&](double x) { return c * (eps - 0.5 * x) - law(x); }, 2 * eps);
+    double sig[3] = {0, 0, 0}, ep = 0;
+    const double de[3] = {eps / steps, eps / steps, 0};
+    for (int k = 0; k < steps; ++k) mat.stress_plane(sig, de, ep);
+    const double s_ref = c * (eps - 0.5 * p);
+    EXPECT_NEAR(sig[0], s_ref, 1e-8 * s_ref) << eps;
+    EXPECT_NEAR(sig[1], s_ref, 1e-8 * s_ref);
+    EXPECT_NEAR(ep, p, 1e-8 * std::max(p, 1e-3));
+  }
+}
