@@ -281,6 +281,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   const Real d_minus = 1 - 0.5 * c * dt_avg, d_plus = 1 + 0.5 * c * dt_avg;
   const double t_half = t + 0.5 * dt;
   Real w_ext = 0, w_if = 0, w_damp = 0, ke_new = 0, ke_cross = 0;
+  const bool starting = dt_prev_ == 0;  // first step from rest or from a relaxed state
 
   // ---- deformable nodes ----
   for (std::size_t n = 0; n < m.nodes(); ++n) {
@@ -333,7 +334,8 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     m.f_work_prev[n] = f_work;
     w_if += m.f_interface[n].dot(v_bar) * dt_avg;
     ke_new += 0.5 * m.mass[n] * v_new.squaredNorm();
-    ke_cross += 0.5 * m.mass[n] * v_new.dot(v_old);
+    // at a start the leapfrog's v^{-1/2} is v0 - a dt/2 = 2 v0 - v^{1/2} (see the baseline note below)
+    ke_cross += 0.5 * m.mass[n] * v_new.dot(starting ? V(2 * v_old - v_new) : v_old);
     if (m.has_rotation[n]) {
       const W w_new = m.omega[n], w_old = w_scratch_[n];
       const W mo = m.m_ext[n] - m.m_int[n];
@@ -351,7 +353,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
       w_ext += 0.5 * (m.m_work_prev[n] + m_work).dot(dt_prev_ * w_old);
       m.m_work_prev[n] = m_work;
       ke_new += 0.5 * m.rot_inertia[n] * w_new.squaredNorm();
-      ke_cross += 0.5 * m.rot_inertia[n] * w_new.dot(w_old);
+      ke_cross += 0.5 * m.rot_inertia[n] * w_new.dot(starting ? W(2 * w_old - w_new) : w_old);
     }
   }
 
@@ -422,7 +424,8 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     (void)w_bar;
     const Real rot_new = b.rotational_energy();
     ke_new += 0.5 * b.mass * v_new.squaredNorm() + rot_new;
-    ke_cross += 0.5 * b.mass * v_new.dot(v_old) + 0.5 * w_old.dot(b.angular_momentum);
+    ke_cross += 0.5 * b.mass * v_new.dot(starting ? V(2 * v_old - v_new) : v_old) +
+                0.5 * (starting ? W(2 * w_old - w_new) : w_old).dot(b.angular_momentum);
   }
 
   // ---- energies at t^n ----
@@ -446,6 +449,9 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // exactly for a linear system (the modified energy of the Stormer-Verlet scheme), so the balance measures
   // the elements' and loads' errors rather than the O(dt^2) oscillation of 1/2 M v^2.
   energies_.kinetic = ke_cross;
+  // Baseline of the modified energy: at t0 it is 1/2 v^{-1/2} M v^{1/2}, not 1/2 v0 M v0; without this a load
+  // applied at t0 leaves a constant offset of order (omega_max dt)^2 / 8 of the energy of the loaded nodes.
+  if (starting) energies_.initial += ke_cross - ke_half_;
   energies_.internal = internal;
   energies_.plastic = plastic;
   energies_.hourglass = hourglass;
