@@ -243,8 +243,11 @@ Real Solver<D>::stable_time_step() const {
 
 template <int D>
 std::int64_t Solver<D>::stable_step_ticks() const {
-  if (!std::isfinite(dt_stable_))
+  if (std::isinf(dt_stable_))
     throw SolverFailure("step", -1, time(), "no element limits the step: give time.max_step");
+  if (!(dt_stable_ > 0) || !std::isfinite(dt_stable_) || dt_stable_ > 1e6)
+    throw SolverFailure(dt_kind_, dt_element_, time(),
+                        "the stable step is not a positive number below 1e6 s (a degenerate, inverted or exploded element)");
   return std::max<std::int64_t>(1, SimClock::to_ticks_floor(dt_stable_));
 }
 
@@ -488,6 +491,9 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   element_steps_ += static_cast<std::int64_t>(m.elements());
   dt_prev_ = dt;
   update_stable_step();
+  if (!(dt_stable_ > 0) || !std::isfinite(dt_stable_) || dt_stable_ > 1e6)
+    throw SolverFailure(dt_kind_, dt_element_, time(),
+                        "the stable step is not a positive number below 1e6 s (a degenerate, inverted or exploded element)");
   if (dt_stable_ < spec_.min_step_ratio * dt_initial_)
     throw SolverFailure(dt_kind_, dt_element_, time(),
                         "the stable step collapsed to " + std::to_string(dt_stable_) + " s (initial " +

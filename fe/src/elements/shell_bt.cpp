@@ -83,6 +83,7 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     status[e] = 0;
     if (!(n3 > 0)) {
       status[e] = 1;
+      stable_dt[e] = 0;
       continue;
     }
     e3 /= n3;
@@ -111,6 +112,7 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     area[e] = a;
     if (!(a > 0)) {
       status[e] = 1;
+      stable_dt[e] = 0;
       continue;
     }
     const Real inv2a = 1 / (2 * a);

@@ -273,6 +273,13 @@ int run_case(const CaseSpec& spec, const Options& opt) {
     summary["failure"] = {{"kind", f.kind}, {"id", f.id}, {"time_s", f.time}, {"reason", f.reason}};
     exit_code = common::kExitRunFailed;
     spdlog::error("run stopped: {} (the last good output frame is on disk)", f.what());
+  } catch (const common::CaseError&) {
+    throw;  // bad input found late (restart of another case): exit 2 from run_program
+  } catch (const std::exception& f) {
+    status = "failed";
+    reason = f.what();
+    exit_code = common::kExitRunFailed;
+    spdlog::error("run stopped: {}", f.what());
   }
   const double wall = common::wall_seconds() - wall0;
   std::vector<common::Metric> metrics;

@@ -84,3 +84,30 @@ TEST(Solver, InterfaceNodesAndAreas) {
   EXPECT_EQ(x.size(), 32u);
   EXPECT_THROW(s.set_interface_forces(std::vector<double>(3, 0.0)), std::invalid_argument);
 }
+
+#include <omp.h>
+
+// Deterministic assembly: element forces are stored per element and gathered per node in a fixed order, so
+// 1 and 2 threads give bitwise identical states (4096 shells: above the serial threshold kParallelMin).
+TEST(Solver, OneAndTwoThreadsAreBitwiseIdentical) {
+  const std::string text =
+      "case: det\ndimension: 3\ntime: {end: 1.0, output_interval: 1.0}\ngravity: [0, 0, -2000.0]\n"
+      "materials:\n  mild: {type: j2, density: 7850.0, youngs_modulus: 2.1e11, poisson_ratio: 0.3, yield_stress: 2.5e8,"
+      " hardening_modulus: 1.0e9}\nparts:\n  - {name: plate, type: shell, material: mild, thickness: 0.002,\n"
+      "     plate: {corner: [0, 0, 0], edge1: [1, 0, 0], edge2: [0, 1, 0], elements: [64, 64]}}\n"
+      "boundary:\n  - {box: {min: [0, 0, 0], max: [0, 1, 0]}, fix: [x, y, z]}\n"
+      "  - {box: {min: [1, 0, 0], max: [1, 1, 0]}, fix: [z]}\n";
+  const auto spec = load_case_string(text, "det.yaml");
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Solver<3> s(spec);
+    for (int k = 0; k < 60; ++k) s.step_ticks(s.stable_step_ticks());
+    return std::make_pair(s.model().x, s.energies().internal);
+  };
+  const auto a = run(1), b = run(2);
+  ASSERT_EQ(a.first.size(), b.first.size());
+  for (std::size_t i = 0; i < a.first.size(); ++i)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(a.first[i][k], b.first[i][k]) << "node " << i;
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_GT(a.second, 0.0);
+}

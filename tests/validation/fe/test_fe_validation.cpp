@@ -211,3 +211,31 @@ TEST(FeProgram, BadCaseFilesExit2AndWriteNothing) {
   }
 }
 
+
+// A run that destroys its mesh (a 1e10 N corner load on a 1 mm plate) stops with exit 3; the summary names
+// the element, the time and the reason; the field file holds the frames written before the failure.
+TEST(FeProgram, FailureStopsWithExit3AndNamesTheElement) {
+  const std::string base = std::string(WAVESTRIKE_TEST_OUT) + "/failure";
+  std::filesystem::remove_all(base);
+  std::filesystem::create_directories(base);
+  std::ofstream(base + "/case.yaml")
+      << "case: fail\ndimension: 3\ntime: {end: 0.01, output_interval: 1.0e-4}\n"
+         "materials:\n  steel: {type: elastic, density: 7850.0, youngs_modulus: 2.1e11, poisson_ratio: 0.3}\n"
+         "parts:\n  - {name: plate, type: shell, material: steel, thickness: 0.001,\n"
+         "     plate: {corner: [0, 0, 0], edge1: [1, 0, 0], edge2: [0, 1, 0], elements: [2, 2]}}\n"
+         "boundary:\n  - {box: {min: [0, 0, 0], max: [0, 1, 0]}, fix: [x, y, z, rx, ry, rz]}\n"
+         "loads:\n  - {at: [1, 1, 0], force: [-1.0e10, -1.0e10, 0]}\n";
+  const std::string cmd = std::string(WAVESTRIKE_FE_EXE) + " " + base + "/case.yaml --threads 1 --out " + base +
+                          "/out > " + base + "/log 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  std::ifstream in(base + "/out/summary.json");
+  ASSERT_TRUE(in.good());
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["status"], "failed");
+  ASSERT_TRUE(s.contains("failure"));
+  EXPECT_EQ(s["failure"]["kind"], "shell");
+  EXPECT_GE(s["failure"]["id"].get<long long>(), 0);
+  EXPECT_GT(s["failure"]["time_s"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(base + "/out/shells.xdmf"));
+}
