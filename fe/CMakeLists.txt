@@ -6,6 +6,7 @@ add_library(wavestrike_fe
   src/materials/j2.cpp
   src/elements/truss.cpp
   src/elements/beam2d.cpp
+  src/elements/shell_bt.cpp
   src/rigid/rigid_body.cpp
   src/model_builder.cpp
   src/solver.cpp)
@@ -18,3 +19,8 @@ target_link_libraries(wavestrike_fe
 # The program alone links the coupling client (coupled_run.cpp): the FE library never sees MPI.
 add_executable(wavestrike-fe main.cpp coupled_run.cpp)
 target_link_libraries(wavestrike-fe PRIVATE wavestrike::fe wavestrike::coupling CLI11::CLI11 wavestrike::build_flags)
+
+if(WAVESTRIKE_BUILD_BENCHMARKS)
+  add_executable(wavestrike-fe-bench bench/bench_shells.cpp)
+  target_link_libraries(wavestrike-fe-bench PRIVATE wavestrike::fe wavestrike::build_flags)
+endif()

@@ -145,3 +145,97 @@ TEST(FeValidation, TurekHronCsm3) {
   EXPECT_NEAR(metric(s, "uy_frequency"), freq, 0.02 * freq);
   EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
 }
+
+namespace {
+// Shell strip of the 3D cantilever cases: L = 1 m, b = 0.05 m, t = 0.01 m, nu = 0 (EI = E b t^3 / 12).
+constexpr double kShellB = 0.05, kShellT = 0.01;
+constexpr double kShellI = kShellB * kShellT * kShellT * kShellT / 12;
+}  // namespace
+
+// Belytschko-Tsay shell strip: static tip deflection within 1 % of PL^3/(3EI), f1 within 2 % of
+// Euler-Bernoulli (FORMULAS.md 8a).
+TEST(FeValidation, CantileverShell3D) {
+  const auto s = run_case("fe_cantilever_shell_3d");
+  expect_all_pass(s);
+  const double delta = 1.0 / (3 * kE * kShellI);
+  EXPECT_NEAR(-metric(s, "static_tip_deflection"), delta, 0.01 * delta);
+  const double f1 = std::pow(1.875104, 2) / (2 * M_PI) * std::sqrt(kE * kShellI / (kRho * kShellB * kShellT));
+  EXPECT_NEAR(metric(s, "first_frequency"), f1, 0.02 * f1);
+  EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
+}
+
+// The shell strip under P L^2/EI = 3: within 2 % of the elastica table.
+TEST(FeValidation, CantileverElasticaShell3D) {
+  const auto s = run_case("fe_cantilever_elastica_shell_3d");
+  expect_all_pass(s);
+  const auto table =
+      wavestrike::common::CsvTable::read(kSource + "/cases/fe_cantilever_elastica_shell_3d/cantilever_elastica_tip_load.csv");
+  const auto load = table.column("P_L2_over_EI"), w = table.column("tip_vertical_deflection_over_L"),
+             u = table.column("tip_horizontal_shortening_over_L");
+  std::size_t row = 0;
+  while (row < load.size() && load[row] != 3.0) ++row;
+  ASSERT_LT(row, load.size());
+  EXPECT_NEAR(-metric(s, "tip_deflection_over_L"), w[row], 0.02 * w[row]);
+  EXPECT_NEAR(-metric(s, "tip_shortening_over_L"), u[row], 0.02 * u[row]);
+}
+
+// Bad case files: exit 2, a message naming file, line and key (with the allowed values), nothing written.
+TEST(FeProgram, BadCaseFilesExit2AndWriteNothing) {
+  const std::string dir = std::string(WAVESTRIKE_TEST_OUT) + "/bad_cases";
+  std::filesystem::create_directories(dir);
+  struct Bad {
+    std::string name, text, expect;
+  };
+  const std::string head = "case: bad\ndimension: 2\ntime: {end: 1.0, output_interval: 0.1, max_step: 1.0e-3}\n";
+  const std::string body = "parts:\n  - {name: b, type: rigid, mass: 1.0, shape: {circle: {centre: [0, 0], radius: 1.0, node_spacing: 0.5}}}\n";
+  const std::vector<Bad> cases{
+      {"unknown_key", head + body + "gravty: [0, -9.81]\n", "bad_unknown_key.yaml:6: key 'gravty'"},
+      {"bad_choice", head + "parts:\n  - {name: b, type: solid, mass: 1.0}\n", "rigid, cable, beam, shell"},
+      {"negative_mass", head + "parts:\n  - {name: b, type: rigid, mass: -1.0, shape: {circle: {centre: [0, 0], radius: 1.0, node_spacing: 0.5}}}\n",
+       "key 'parts[0].mass'"},
+      {"no_node_at_point", head + body + "probes:\n  - {name: p, node: {at: [5, 5]}, quantity: velocity, component: x}\n",
+       "no node at this point"},
+      {"missing_time", "case: bad\ndimension: 2\n" + body, "key 'time'"},
+  };
+  for (const auto& c : cases) {
+    const std::string file = dir + "/bad_" + c.name + ".yaml", out = dir + "/out_" + c.name;
+    std::filesystem::remove_all(out);
+    std::ofstream(file) << c.text;
+    const std::string cmd = std::string(WAVESTRIKE_FE_EXE) + " " + file + " --out " + out + " > " + out + ".log 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 2) << c.name;
+    std::ifstream log(out + ".log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(c.expect), std::string::npos) << c.name << ": " << text;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.name << ": output written for a bad case";
+  }
+}
+
+
+// A run that destroys its mesh (a 1e10 N corner load on a 1 mm plate) stops with exit 3; the summary names
+// the element, the time and the reason; the field file holds the frames written before the failure.
+TEST(FeProgram, FailureStopsWithExit3AndNamesTheElement) {
+  const std::string base = std::string(WAVESTRIKE_TEST_OUT) + "/failure";
+  std::filesystem::remove_all(base);
+  std::filesystem::create_directories(base);
+  std::ofstream(base + "/case.yaml")
+      << "case: fail\ndimension: 3\ntime: {end: 0.01, output_interval: 1.0e-4}\n"
+         "materials:\n  steel: {type: elastic, density: 7850.0, youngs_modulus: 2.1e11, poisson_ratio: 0.3}\n"
+         "parts:\n  - {name: plate, type: shell, material: steel, thickness: 0.001,\n"
+         "     plate: {corner: [0, 0, 0], edge1: [1, 0, 0], edge2: [0, 1, 0], elements: [2, 2]}}\n"
+         "boundary:\n  - {box: {min: [0, 0, 0], max: [0, 1, 0]}, fix: [x, y, z, rx, ry, rz]}\n"
+         "loads:\n  - {at: [1, 1, 0], force: [-1.0e10, -1.0e10, 0]}\n";
+  const std::string cmd = std::string(WAVESTRIKE_FE_EXE) + " " + base + "/case.yaml --threads 1 --out " + base +
+                          "/out > " + base + "/log 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  std::ifstream in(base + "/out/summary.json");
+  ASSERT_TRUE(in.good());
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["status"], "failed");
+  ASSERT_TRUE(s.contains("failure"));
+  EXPECT_EQ(s["failure"]["kind"], "shell");
+  EXPECT_GE(s["failure"]["id"].get<long long>(), 0);
+  EXPECT_GT(s["failure"]["time_s"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(base + "/out/shells.xdmf"));
+}
