@@ -3,7 +3,7 @@
 name: float_square_half
 dimension: 2
 time:
-  end: 6.0
+  end: 10.0
   output_interval: 0.02
   fields_interval: 0.1
 fluid:
@@ -30,7 +30,7 @@ structure:
   backend: fe
   case: float_square_half_structure
   dimension: 2
-  time: {end: 6.0, output_interval: 0.02, max_step: 1.0e-4}
+  time: {end: 10.0, output_interval: 0.02, max_step: 1.0e-4}
   gravity: [0, -9.81]
   parts:
     - name: float
@@ -45,9 +45,9 @@ structure:
     - {name: angular_velocity, body: float, quantity: angular_velocity}
     - {name: y_cg, body: float, quantity: position, component: y}
   metrics:
-    - {name: final_angle_deg, probe: angle, kind: final, reference: 45.0, tolerance: 2.0, unit: deg,
+    - {name: final_angle_deg, probe: angle, kind: final_magnitude, reference: 45.0, tolerance: 2.0, unit: deg,
        note: "stable tilt of a square of density ratio 0.5 (FORMULAS.md 5.1; Campbell & Vignjevic 4.1)"}
-    - {name: final_angular_velocity, probe: angular_velocity, kind: final, reference: 0.0, tolerance: 0.0573, unit: deg/s,
+    - {name: final_angular_velocity, probe: angular_velocity, kind: final_magnitude, reference: 0.0, tolerance: 0.0573, unit: deg/s,
        note: "residual angular velocity below 1e-3 rad/s"}
 coupling:
   n_sub: auto

@@ -367,7 +367,7 @@ MetricSpec metric(const CaseNode& n) {
   MetricSpec m;
   m.name = n.text("name");
   m.probe = n.text("probe");
-  m.kind = n.choice("kind", {"relaxed", "final", "max", "min", "mean", "amplitude", "frequency",
+  m.kind = n.choice("kind", {"relaxed", "final", "final_magnitude", "max", "min", "mean", "amplitude", "frequency",
                              "max_relative_drift"});
   if (n.has("reference")) m.reference = n.real("reference");
   if (n.has("tolerance")) m.tolerance = n.real("tolerance", Bounds::non_negative());

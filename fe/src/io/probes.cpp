@@ -116,6 +116,8 @@ common::Metric compute_metric(const MetricSpec& spec, const Series& s, double re
     v = relaxed;
   } else if (spec.kind == "final") {
     v = s.value.empty() ? std::nan("") : s.value.back();
+  } else if (spec.kind == "final_magnitude") {  // a symmetric problem may settle either way (a float's tilt)
+    v = s.value.empty() ? std::nan("") : std::abs(s.value.back());
   } else if (spec.kind == "amplitude") {
     v = series_amplitude(s, t0, t1);
   } else if (spec.kind == "frequency") {
