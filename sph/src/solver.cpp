@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -152,10 +151,17 @@ void Solver<D>::permute(std::vector<T>& a) {
   const std::size_t n = a.size();
   if (scratch_.size() < n * sizeof(T)) scratch_.resize(n * sizeof(T));
   T* tmp = reinterpret_cast<T*>(scratch_.data());
+  T* dst = a.data();
   const std::uint32_t* order = order_.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
-  std::memcpy(static_cast<void*>(a.data()), tmp, n * sizeof(T));
+  // Gather and copy back in one parallel region: a serial copy back of every array was the largest
+  // serial part of a step (Amdahl) at 1e5 particles.
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) tmp[k] = dst[order[k]];
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) dst[k] = tmp[k];
+  }
 }
 
 template <int D>
