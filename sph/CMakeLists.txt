@@ -5,6 +5,7 @@ add_library(wavestrike_sph
   src/cell_list.cpp
   src/contact.cpp
   src/geometry.cpp
+  src/particle_frame.cpp
   src/restart_io.cpp
   src/run.cpp
   src/solver.cpp)

@@ -14,6 +14,7 @@
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/coupling/participant.hpp"
+#include "wavestrike/sph/particle_frame.hpp"
 #include "wavestrike/sph/restart_io.hpp"
 #include "wavestrike/sph/solver.hpp"
 
@@ -23,27 +24,6 @@ namespace {
 
 using coupling::Participant;
 using coupling::Phase;
-
-template <int D>
-common::FieldFrame frame_of(const Solver<D>& s) {
-  const auto& p = s.particles();
-  common::FieldFrame f;
-  f.time = s.clock().time();
-  f.dim = D;
-  const std::size_t n = p.size();
-  f.points.resize(n * D);
-  common::Field vel{"velocity", D, std::vector<double>(n * D)};
-  common::Field kind{"kind", 1, std::vector<double>(n)};
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < D; ++d) {
-      f.points[D * i + d] = p.x[i][d];
-      vel.values[D * i + d] = p.v[i][d];
-    }
-    kind.values[i] = p.kind[i];
-  }
-  f.point_fields = {vel, {"pressure", 1, p.p}, {"density", 1, p.rho}, kind};
-  return f;
-}
 
 template <int D>
 int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
@@ -86,7 +66,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                                                                {"fluid_momentum_y", D == 2 ? "kg/s" : "kg m/s"},
                                                                {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"}});
     fields.emplace(opt.out_dir, "particles");
-    fields->write(frame_of(*solver));
+    fields->write(particle_frame(*solver));
   }
 
   const double wall_start = common::wall_seconds();
@@ -136,7 +116,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     }
     ++windows;
     particle_steps += solver->particles().size();
-    if (w.write_output) fields->write(frame_of(*solver));
+    if (w.write_output) fields->write(particle_frame(*solver));
     if (w.write_restart) {
       write_restart<D>(*solver, opt.out_dir + "/relaxed.h5", "relaxed");
       write_restart<D>(*solver, opt.out_dir + "/restart.h5", "relaxed");
