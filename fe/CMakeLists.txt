@@ -1,6 +1,7 @@
 # fe/: the explicit finite element library (wavestrike::fe) and the wavestrike-fe program.
 add_library(wavestrike_fe
   src/io/case_loader.cpp
+  src/io/gmsh.cpp
   src/io/probes.cpp
   src/io/program.cpp
   src/materials/j2.cpp

@@ -278,6 +278,18 @@ Model<D> build_model(const CaseSpec& spec) {
   // Characteristic size for merging line-mesh end nodes with existing nodes.
   Real size = 1e-3;
   for (const auto& p : spec.parts) {
+    if (p.mesh) {
+      Point3 lo = p.mesh->nodes[0], hi = lo;
+      for (const auto& q : p.mesh->nodes)
+        for (int i = 0; i < 3; ++i) {
+          lo[i] = std::min(lo[i], q[i]);
+          hi[i] = std::max(hi[i], q[i]);
+        }
+      Real d = 0;
+      for (int i = 0; i < 3; ++i) d += std::pow(hi[i] - lo[i], 2);
+      size = std::max(size, std::sqrt(d));
+      continue;
+    }
     if (p.kind == PartSpec::Kind::shell) {
       Real d = 0;
       for (int i = 0; i < 3; ++i) d += std::pow(p.plate_edge1[i], 2) + std::pow(p.plate_edge2[i], 2);
@@ -293,6 +305,37 @@ Model<D> build_model(const CaseSpec& spec) {
     for (std::size_t i = 0; i < m.x0.size(); ++i)
       if ((m.x0[i] - p).norm() <= merge_tol) return static_cast<int>(i);
     return -1;
+  };
+  // Nodes of an explicit mesh: a Gmsh node tag seen before in the same file is that node (parts of one file
+  // share their nodes by tag, whatever the distance of other nodes); otherwise, as for the primitives, a node
+  // at the same place from another source (a plate, a line, another file) is merged.
+  std::map<std::pair<std::string, long long>, int> tag_node;
+  std::vector<std::string> node_source;  // per node: the Gmsh file that made it, or empty
+  auto mesh_nodes = [&](const ElementMesh& mesh, int part, bool rotation) {
+    std::vector<int> ids;
+    for (std::size_t k = 0; k < mesh.nodes.size(); ++k) {
+      const V pt = to_vec<D>(mesh.nodes[k]);
+      int id = -1;
+      if (!mesh.source.empty()) {
+        auto it = tag_node.find({mesh.source, mesh.tags[k]});
+        if (it != tag_node.end()) id = it->second;
+      }
+      if (id < 0) {
+        id = find_existing(pt);
+        if (id >= 0 && !mesh.source.empty() && id < static_cast<int>(node_source.size()) &&
+            node_source[id] == mesh.source)
+          id = -1;  // a distinct tag of the same file at the same place: kept apart (a hinge, a crack)
+      }
+      if (id < 0) {
+        id = m.add_node(pt, part, rotation);
+        node_source.resize(m.nodes());
+        node_source[id] = mesh.source;
+      }
+      if (!mesh.source.empty()) tag_node[{mesh.source, mesh.tags[k]}] = id;
+      if (rotation) m.has_rotation[id] = 1;
+      ids.push_back(id);
+    }
+    return ids;
   };
 
   // Rigid bodies first, so that cables can end on their surface nodes (fairleads).
@@ -386,33 +429,44 @@ Model<D> build_model(const CaseSpec& spec) {
         mat_id = static_cast<int>(m.shells.materials.size()) - 1;
         shell_material[p.material] = mat_id;
       }
-      const V c0 = to_vec<3>(p.plate_corner), d1 = to_vec<3>(p.plate_edge1), d2 = to_vec<3>(p.plate_edge2);
-      const int n1 = p.plate_n1, n2 = p.plate_n2;
-      std::vector<int> ids((n1 + 1) * (n2 + 1));
-      for (int j = 0; j <= n2; ++j)
-        for (int i = 0; i <= n1; ++i) {
-          const V pt = c0 + d1 * (Real(i) / n1) + d2 * (Real(j) / n2);
-          int id = find_existing(pt);
-          if (id < 0) id = m.add_node(pt, static_cast<int>(pi), true);
-          m.has_rotation[id] = 1;
-          ids[j * (n1 + 1) + i] = id;
-        }
-      std::vector<Real> trib(ids.size(), 0.0);
-      for (int j = 0; j < n2; ++j)
-        for (int i = 0; i < n1; ++i) {
-          const std::array<int, 4> q{ids[j * (n1 + 1) + i], ids[j * (n1 + 1) + i + 1], ids[(j + 1) * (n1 + 1) + i + 1],
-                                     ids[(j + 1) * (n1 + 1) + i]};
-          m.shells.add(q, mat_id, p.thickness, p.integration_points, mat.density, p.hourglass, static_cast<int>(pi));
-          const Real area0 = 0.5 * (m.x0[q[2]] - m.x0[q[0]]).cross(m.x0[q[3]] - m.x0[q[1]]).norm();
-          const std::size_t e = m.shells.size() - 1;
-          const Real mn = m.shells.node_mass(e, area0);
-          for (int k = 0; k < 4; ++k) {
-            m.mass[q[k]] += mn;
-            m.rot_inertia[q[k]] += ShellSet::node_rotary_inertia(mn, p.thickness, area0);
+      // nodes and quads (indices into ids): the plate's grid or the explicit mesh
+      std::vector<int> ids;
+      std::vector<std::array<int, 4>> quads;
+      if (p.mesh) {
+        ids = mesh_nodes(*p.mesh, static_cast<int>(pi), true);
+        quads = p.mesh->quads;
+      } else {
+        const V c0 = to_vec<3>(p.plate_corner), d1 = to_vec<3>(p.plate_edge1), d2 = to_vec<3>(p.plate_edge2);
+        const int n1 = p.plate_n1, n2 = p.plate_n2;
+        ids.resize((n1 + 1) * (n2 + 1));
+        for (int j = 0; j <= n2; ++j)
+          for (int i = 0; i <= n1; ++i) {
+            const V pt = c0 + d1 * (Real(i) / n1) + d2 * (Real(j) / n2);
+            int id = find_existing(pt);
+            if (id < 0) id = m.add_node(pt, static_cast<int>(pi), true);
+            m.has_rotation[id] = 1;
+            ids[j * (n1 + 1) + i] = id;
           }
-          const int corner[4] = {j * (n1 + 1) + i, j * (n1 + 1) + i + 1, (j + 1) * (n1 + 1) + i + 1, (j + 1) * (n1 + 1) + i};
-          for (int k = 0; k < 4; ++k) trib[corner[k]] += 0.25 * area0;
+        for (int j = 0; j < n2; ++j)
+          for (int i = 0; i < n1; ++i)
+            quads.push_back({j * (n1 + 1) + i, j * (n1 + 1) + i + 1, (j + 1) * (n1 + 1) + i + 1, (j + 1) * (n1 + 1) + i});
+      }
+      std::vector<Real> trib(ids.size(), 0.0);
+      for (const auto& corner : quads) {
+        const std::array<int, 4> q{ids[corner[0]], ids[corner[1]], ids[corner[2]], ids[corner[3]]};
+        const Real area0 = 0.5 * (m.x0[q[2]] - m.x0[q[0]]).cross(m.x0[q[3]] - m.x0[q[1]]).norm();
+        if (!(area0 > 0))
+          throw CaseError(spec.file, 0, "parts." + p.name, "shell element " + std::to_string(m.shells.size()) +
+                                                               " has zero area (a degenerate or repeated quad)");
+        m.shells.add(q, mat_id, p.thickness, p.integration_points, mat.density, p.hourglass, static_cast<int>(pi));
+        const std::size_t e = m.shells.size() - 1;
+        const Real mn = m.shells.node_mass(e, area0);
+        for (int k = 0; k < 4; ++k) {
+          m.mass[q[k]] += mn;
+          m.rot_inertia[q[k]] += ShellSet::node_rotary_inertia(mn, p.thickness, area0);
         }
+        for (int k = 0; k < 4; ++k) trib[corner[k]] += 0.25 * area0;
+      }
       if (p.contact)
         for (std::size_t k = 0; k < ids.size(); ++k) {
           m.interface_nodes.push_back(ids[k]);
@@ -427,72 +481,90 @@ Model<D> build_model(const CaseSpec& spec) {
     if (p.kind == PartSpec::Kind::rigid || p.kind == PartSpec::Kind::shell) continue;
     const int part_id = static_cast<int>(pi);
     const MaterialSpec& mat = material_of(p.material);
-    const V a = to_vec<D>(p.line.from), b = to_vec<D>(p.line.to);
-    const int ne = p.line.elements;
     const bool beam = p.kind == PartSpec::Kind::beam;
-    // Node positions: on the chord, or -- for a cable longer than its chord -- on a parabola sagging along
-    // gravity with equal arc-length spacing, so that every element starts at its rest length (stress free)
-    // instead of slack on the chord, which would fall and snap taut during relaxation.
-    std::vector<V> where(ne + 1);
-    for (int k = 0; k <= ne; ++k) where[k] = a + (b - a) * (Real(k) / ne);
-    const Real chord = (b - a).norm();
-    if (!beam && p.line.length && *p.line.length > chord * (1 + 1e-9)) {
-      const V e = (b - a) / chord;
-      V down = m.gravity - m.gravity.dot(e) * e;
-      if (down.norm() > 1e-12 * std::max(m.gravity.norm(), Real(1e-300))) {
-        down.normalize();
-        const int fine = 200 * ne;
-        auto curve = [&](Real h, std::vector<V>& pts, std::vector<Real>& arc) {
-          pts.resize(fine + 1);
-          arc.assign(fine + 1, 0.0);
-          for (int i = 0; i <= fine; ++i) {
-            const Real xi = Real(i) / fine;
-            pts[i] = a + (b - a) * xi + down * (4 * h * xi * (1 - xi));
-            if (i) arc[i] = arc[i - 1] + (pts[i] - pts[i - 1]).norm();
-          }
-        };
-        std::vector<V> pts;
-        std::vector<Real> arc;
-        // equal arc-length nodes on the parabola of sag h; h such that the polyline of the element chords
-        // is exactly the unstretched length (every element starts at zero strain, not slightly slack)
-        auto place = [&](Real h) {
-          curve(h, pts, arc);
-          int i = 0;
-          Real total = 0;
-          for (int k = 1; k <= ne; ++k) {
-            if (k < ne) {
-              const Real target = arc.back() * k / ne;
-              while (arc[i + 1] < target) ++i;
-              const Real w = (target - arc[i]) / (arc[i + 1] - arc[i]);
-              where[k] = pts[i] + w * (pts[i + 1] - pts[i]);
+    // nodes (ids), elements (pairs of indices into ids) and their lengths at rest
+    std::vector<int> ids;
+    std::vector<std::array<int, 2>> segs;
+    std::vector<Real> rest, angle;  // angle: beams' initial direction
+    if (p.mesh) {
+      ids = mesh_nodes(*p.mesh, part_id, beam);
+      segs = p.mesh->lines;
+      for (const auto& sg : segs) {
+        const V d = m.x0[ids[sg[1]]] - m.x0[ids[sg[0]]];
+        rest.push_back(d.norm());
+        angle.push_back(std::atan2(d[1], d[0]));
+      }
+    } else {
+      const V a = to_vec<D>(p.line.from), b = to_vec<D>(p.line.to);
+      const int ne = p.line.elements;
+      // Node positions: on the chord, or -- for a cable longer than its chord -- on a parabola sagging along
+      // gravity with equal arc-length spacing, so that every element starts at its rest length (stress free)
+      // instead of slack on the chord, which would fall and snap taut during relaxation.
+      std::vector<V> where(ne + 1);
+      for (int k = 0; k <= ne; ++k) where[k] = a + (b - a) * (Real(k) / ne);
+      const Real chord = (b - a).norm();
+      if (!beam && p.line.length && *p.line.length > chord * (1 + 1e-9)) {
+        const V e = (b - a) / chord;
+        V down = m.gravity - m.gravity.dot(e) * e;
+        if (down.norm() > 1e-12 * std::max(m.gravity.norm(), Real(1e-300))) {
+          down.normalize();
+          const int fine = 200 * ne;
+          auto curve = [&](Real h, std::vector<V>& pts, std::vector<Real>& arc) {
+            pts.resize(fine + 1);
+            arc.assign(fine + 1, 0.0);
+            for (int i = 0; i <= fine; ++i) {
+              const Real xi = Real(i) / fine;
+              pts[i] = a + (b - a) * xi + down * (4 * h * xi * (1 - xi));
+              if (i) arc[i] = arc[i - 1] + (pts[i] - pts[i - 1]).norm();
             }
-            total += (where[k] - where[k - 1]).norm();
+          };
+          std::vector<V> pts;
+          std::vector<Real> arc;
+          // equal arc-length nodes on the parabola of sag h; h such that the polyline of the element chords
+          // is exactly the unstretched length (every element starts at zero strain, not slightly slack)
+          auto place = [&](Real h) {
+            curve(h, pts, arc);
+            int i = 0;
+            Real total = 0;
+            for (int k = 1; k <= ne; ++k) {
+              if (k < ne) {
+                const Real target = arc.back() * k / ne;
+                while (arc[i + 1] < target) ++i;
+                const Real w = (target - arc[i]) / (arc[i + 1] - arc[i]);
+                where[k] = pts[i] + w * (pts[i + 1] - pts[i]);
+              }
+              total += (where[k] - where[k - 1]).norm();
+            }
+            return total;
+          };
+          Real lo = 0, hi = *p.line.length;
+          for (int it = 0; it < 100; ++it) {
+            const Real h = 0.5 * (lo + hi);
+            (place(h) < *p.line.length ? lo : hi) = h;
           }
-          return total;
-        };
-        Real lo = 0, hi = *p.line.length;
-        for (int it = 0; it < 100; ++it) {
-          const Real h = 0.5 * (lo + hi);
-          (place(h) < *p.line.length ? lo : hi) = h;
+          place(0.5 * (lo + hi));
         }
-        place(0.5 * (lo + hi));
+      }
+      for (int k = 0; k <= ne; ++k) {
+        const V pt = where[k];
+        int id = (k == 0 || k == ne) ? find_existing(pt) : -1;
+        if (id < 0) id = m.add_node(pt, part_id, beam);
+        if (beam) m.has_rotation[id] = 1;
+        ids.push_back(id);
+      }
+      for (int k = 0; k < ne; ++k) {
+        segs.push_back({k, k + 1});
+        rest.push_back((p.line.length ? *p.line.length : (b - a).norm()) / ne);
+        angle.push_back(std::atan2(b[1] - a[1], b[0] - a[0]));
       }
     }
-    std::vector<int> ids;
-    for (int k = 0; k <= ne; ++k) {
-      const V pt = where[k];
-      int id = (k == 0 || k == ne) ? find_existing(pt) : -1;
-      if (id < 0) id = m.add_node(pt, part_id, beam);
-      if (beam) m.has_rotation[id] = 1;
-      ids.push_back(id);
-    }
     if (!beam) {
-      const Real rest = (p.line.length ? *p.line.length : (b - a).norm()) / ne;
       const Real rho_a = mat.density * p.area;
-      for (int k = 0; k < ne; ++k) {
-        m.trusses.add(ids[k], ids[k + 1], rest, mat.youngs_modulus * p.area, rho_a, p.tension_only,
-                      p.axial_damping, part_id);
-        for (int end = 0; end < 2; ++end) m.mass[ids[k + end]] += 0.5 * rho_a * rest;
+      for (std::size_t k = 0; k < segs.size(); ++k) {
+        const int n0 = ids[segs[k][0]], n1 = ids[segs[k][1]];
+        m.trusses.add(n0, n1, rest[k], mat.youngs_modulus * p.area, rho_a, p.tension_only, p.axial_damping, part_id);
+        m.mass[n0] += 0.5 * rho_a * rest[k];
+        m.mass[n1] += 0.5 * rho_a * rest[k];
       }
     } else if constexpr (D == 2) {
       int mat_id;
@@ -513,21 +585,22 @@ Model<D> build_model(const CaseSpec& spec) {
       const int sec = m.beams.add_section(p.integration_points, p.thickness, p.width);
       m.beams.moduli.push_back(p.plane_strain ? mat.youngs_modulus / (1 - mat.poisson_ratio * mat.poisson_ratio)
                                               : mat.youngs_modulus);
-      const Real l0 = (b - a).norm() / ne;
-      const Real angle0 = std::atan2(b[1] - a[1], b[0] - a[0]);
-      for (int k = 0; k < ne; ++k) {
-        m.beams.add(ids[k], ids[k + 1], l0, angle0, sec, mat_id, mat.density, part_id);
+      std::vector<Real> trib(ids.size(), 0.0);  // 2D: length per unit depth, as for rigid polygons
+      for (std::size_t k = 0; k < segs.size(); ++k) {
+        const int n0 = ids[segs[k][0]], n1 = ids[segs[k][1]];
+        m.beams.add(n0, n1, rest[k], angle[k], sec, mat_id, mat.density, part_id);
         const std::size_t e = m.beams.size() - 1;
-        for (int end = 0; end < 2; ++end) {
-          m.mass[ids[k + end]] += 0.5 * m.beams.mass[e];
-          m.rot_inertia[ids[k + end]] += m.beams.rotary_inertia(e);
+        for (int n : {n0, n1}) {
+          m.mass[n] += 0.5 * m.beams.mass[e];
+          m.rot_inertia[n] += m.beams.rotary_inertia(e);
         }
+        trib[segs[k][0]] += 0.5 * rest[k];
+        trib[segs[k][1]] += 0.5 * rest[k];
       }
       if (p.contact) {
-        const Real trib = l0;  // 2D: per unit depth, as for rigid polygons
-        for (int k = 0; k <= ne; ++k) {
+        for (std::size_t k = 0; k < ids.size(); ++k) {
           m.interface_nodes.push_back(ids[k]);
-          m.interface_area.push_back((k == 0 || k == ne) ? 0.5 * trib : trib);
+          m.interface_area.push_back(trib[k]);
         }
       }
     }

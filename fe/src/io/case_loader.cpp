@@ -8,6 +8,7 @@
 
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/io/gmsh.hpp"
 
 namespace wavestrike::fe {
 
@@ -214,6 +215,105 @@ RigidShapeSpec rigid_shape(const CaseNode& n, int dim) {
   return s;
 }
 
+int axis_index(const CaseNode& n) {
+  const auto a = n.choice("axis", {"x", "y", "z"});
+  return a == "x" ? 0 : (a == "y" ? 1 : 2);
+}
+
+/// Integer counts given as a sequence of n numbers, each >= lo.
+std::vector<int> counts(const CaseNode& n, const std::string& key, std::size_t size, int lo) {
+  const auto v = n.reals(key, size, Bounds::closed(lo, 1e6));
+  std::vector<int> out;
+  for (double x : v) {
+    if (x != std::floor(x)) n.fail(key, "expected " + std::to_string(size) + " integers");
+    out.push_back(static_cast<int>(x));
+  }
+  return out;
+}
+
+/// A closed ring of `ring.size()` points swept along `axis` over `length` in `n_along` steps: quads
+/// (i, k), (i+1, k), (i+1, k+1), (i, k+1) with i wrapping, so that the seam nodes are shared. With the ring
+/// counter-clockwise about the axis the quad normals point outwards.
+ElementMesh sweep_ring(const std::vector<Point3>& ring, int axis, double length, int n_along) {
+  ElementMesh m;
+  const int n = static_cast<int>(ring.size());
+  for (int k = 0; k <= n_along; ++k)
+    for (const auto& p : ring) {
+      Point3 q = p;
+      q[axis] += length * k / n_along;
+      m.nodes.push_back(q);
+    }
+  for (int k = 0; k < n_along; ++k)
+    for (int i = 0; i < n; ++i) {
+      const int i1 = (i + 1) % n;
+      m.quads.push_back({k * n + i, k * n + i1, (k + 1) * n + i1, (k + 1) * n + i});
+    }
+  return m;
+}
+
+/// `cylinder: {centre, axis, radius, length, elements: [n_around, n_along]}`: centre is the base centre.
+ElementMesh cylinder_mesh(const CaseNode& c) {
+  c.allow_keys({"centre", "axis", "radius", "length", "elements"});
+  const Point3 o = point(c, "centre", 3);
+  const int a = axis_index(c), e1 = (a + 1) % 3, e2 = (a + 2) % 3;
+  const double r = c.real("radius", Bounds::positive()), len = c.real("length", Bounds::positive());
+  const auto ne = counts(c, "elements", 2, 1);
+  if (ne[0] < 3) c.fail("elements", "n_around must be >= 3 (a closed ring)");
+  std::vector<Point3> ring;
+  for (int i = 0; i < ne[0]; ++i) {
+    const double th = 2 * std::numbers::pi * i / ne[0];
+    Point3 p = o;
+    p[e1] += r * std::cos(th);
+    p[e2] += r * std::sin(th);
+    ring.push_back(p);
+  }
+  return sweep_ring(ring, a, len, ne[1]);
+}
+
+/// `box_section: {corner, size, axis, elements: [n_width, n_height, n_along]}`: a thin-walled rectangular
+/// tube; width along the axis after `axis` (x -> y, y -> z, z -> x), height along the one after that.
+ElementMesh box_section_mesh(const CaseNode& b) {
+  b.allow_keys({"corner", "size", "axis", "elements"});
+  const Point3 o = point(b, "corner", 3);
+  const Point3 size = point(b, "size", 3, Bounds::positive());
+  const int a = axis_index(b), e1 = (a + 1) % 3, e2 = (a + 2) % 3;
+  const auto ne = counts(b, "elements", 3, 1);
+  const int nw = ne[0], nh = ne[1];
+  // the cross-section's perimeter counter-clockwise about the axis; each wall's end node is the next
+  // wall's first, so the four corner lines are shared
+  std::vector<Point3> ring;
+  auto at = [&](double u, double w) {
+    Point3 p = o;
+    p[e1] += u;
+    p[e2] += w;
+    ring.push_back(p);
+  };
+  const double w = size[e1], h = size[e2];
+  for (int i = 0; i < nw; ++i) at(w * i / nw, 0);
+  for (int i = 0; i < nh; ++i) at(w, h * i / nh);
+  for (int i = 0; i < nw; ++i) at(w - w * i / nw, h);
+  for (int i = 0; i < nh; ++i) at(0, h - h * i / nh);
+  return sweep_ring(ring, a, size[a], ne[2]);
+}
+
+/// `mesh: {file, physical}`: the elements of a physical group of a Gmsh 4.1 file (relative to the case).
+ElementMesh gmsh_mesh(const CaseNode& n, GmshElements want, int dim) {
+  n.allow_keys({"file", "physical"});
+  const std::string file = n.resolve_path(n.text("file"));
+  ElementMesh m = read_gmsh(file, n.text("physical"), want, where(n));
+  if (dim == 2)
+    for (std::size_t i = 0; i < m.nodes.size(); ++i)
+      if (m.nodes[i][2] != 0.0)
+        n.fail("file", "node tag " + std::to_string(m.tags[i]) + " of '" + file + "' has z = " +
+                           std::to_string(m.nodes[i][2]) + "; a 2D case needs z = 0");
+  for (const auto& l : m.lines) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += std::pow(m.nodes[l[1]][k] - m.nodes[l[0]][k], 2);
+    if (!(d > 0)) n.fail("file", "a line element of '" + file + "' has zero length");
+  }
+  return m;
+}
+
 PartSpec part(const CaseNode& n, int dim) {
   PartSpec p;
   p.where = where(n);
@@ -267,9 +367,13 @@ PartSpec part(const CaseNode& n, int dim) {
     p.contact = n.boolean_or("contact", true);
   } else if (type == "cable") {
     p.kind = PartSpec::Kind::cable;
-    n.allow_keys({"name", "type", "material", "line", "area", "tension_only", "axial_damping"});
+    n.allow_keys({"name", "type", "material", "line", "mesh", "area", "tension_only", "axial_damping"});
     p.material = n.text("material");
-    p.line = line_mesh(n.map("line"), dim);
+    if (n.has("line") == n.has("mesh")) n.fail_here("give one of 'line' or 'mesh' (a Gmsh file)");
+    if (n.has("line"))
+      p.line = line_mesh(n.map("line"), dim);
+    else
+      p.mesh = gmsh_mesh(n.map("mesh"), GmshElements::lines, dim);
     p.area = n.real("area", Bounds::positive());
     p.tension_only = n.boolean_or("tension_only", true);
     p.axial_damping = n.real_or("axial_damping", 0.05, Bounds::closed(0.0, 1.0));
@@ -277,20 +381,28 @@ PartSpec part(const CaseNode& n, int dim) {
   } else if (type == "shell") {
     if (dim != 3) n.fail("type", "shells are 3D elements (allowed in 2D: rigid, cable, beam)");
     p.kind = PartSpec::Kind::shell;
-    n.allow_keys({"name", "type", "material", "plate", "thickness", "integration_points", "hourglass", "contact"});
+    n.allow_keys({"name", "type", "material", "plate", "cylinder", "box_section", "mesh", "thickness",
+                  "integration_points", "hourglass", "contact"});
     p.material = n.text("material");
-    const auto pl = n.map("plate");
-    pl.allow_keys({"corner", "edge1", "edge2", "elements"});
-    p.plate_corner = point(pl, "corner", 3);
-    p.plate_edge1 = point(pl, "edge1", 3);
-    p.plate_edge2 = point(pl, "edge2", 3);
-    const auto ne = pl.reals("elements", 2, Bounds::closed(1, 1e6));
-    if (ne[0] != std::floor(ne[0]) || ne[1] != std::floor(ne[1])) pl.fail("elements", "expected two integers");
-    p.plate_n1 = static_cast<int>(ne[0]);
-    p.plate_n2 = static_cast<int>(ne[1]);
-    const Point3 &a = p.plate_edge1, &b = p.plate_edge2;
-    const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
-    if (!(std::sqrt(cx * cx + cy * cy + cz * cz) > 0)) pl.fail("edge2", "the edges must span a non-zero area");
+    if (int(n.has("plate")) + int(n.has("cylinder")) + int(n.has("box_section")) + int(n.has("mesh")) != 1)
+      n.fail_here("give one of 'plate', 'cylinder', 'box_section' or 'mesh' (a Gmsh file)");
+    if (n.has("cylinder")) p.mesh = cylinder_mesh(n.map("cylinder"));
+    if (n.has("box_section")) p.mesh = box_section_mesh(n.map("box_section"));
+    if (n.has("mesh")) p.mesh = gmsh_mesh(n.map("mesh"), GmshElements::quads, dim);
+    if (n.has("plate")) {
+      const auto pl = n.map("plate");
+      pl.allow_keys({"corner", "edge1", "edge2", "elements"});
+      p.plate_corner = point(pl, "corner", 3);
+      p.plate_edge1 = point(pl, "edge1", 3);
+      p.plate_edge2 = point(pl, "edge2", 3);
+      const auto ne = pl.reals("elements", 2, Bounds::closed(1, 1e6));
+      if (ne[0] != std::floor(ne[0]) || ne[1] != std::floor(ne[1])) pl.fail("elements", "expected two integers");
+      p.plate_n1 = static_cast<int>(ne[0]);
+      p.plate_n2 = static_cast<int>(ne[1]);
+      const Point3 &a = p.plate_edge1, &b = p.plate_edge2;
+      const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+      if (!(std::sqrt(cx * cx + cy * cy + cz * cz) > 0)) pl.fail("edge2", "the edges must span a non-zero area");
+    }
     p.thickness = n.real("thickness", Bounds::positive());
     p.integration_points = static_cast<int>(n.integer_or("integration_points", 5, Bounds::closed(1, 9)));
     p.hourglass = n.real_or("hourglass", 0.1, Bounds::closed(0.0, 1.0));
@@ -298,11 +410,16 @@ PartSpec part(const CaseNode& n, int dim) {
   } else {
     if (dim != 2) n.fail("type", "beams are 2D elements (allowed in 3D: rigid, cable, shell)");
     p.kind = PartSpec::Kind::beam;
-    n.allow_keys({"name", "type", "material", "line", "thickness", "width", "integration_points",
+    n.allow_keys({"name", "type", "material", "line", "mesh", "thickness", "width", "integration_points",
                   "plane_strain", "contact"});
     p.material = n.text("material");
-    p.line = line_mesh(n.map("line"), dim);
-    if (p.line.length) n.fail("line", "'length' is for cables only");
+    if (n.has("line") == n.has("mesh")) n.fail_here("give one of 'line' or 'mesh' (a Gmsh file)");
+    if (n.has("line")) {
+      p.line = line_mesh(n.map("line"), dim);
+      if (p.line.length) n.fail("line", "'length' is for cables only");
+    } else {
+      p.mesh = gmsh_mesh(n.map("mesh"), GmshElements::lines, dim);
+    }
     p.thickness = n.real("thickness", Bounds::positive());
     p.width = n.real_or("width", 1.0, Bounds::positive());
     p.integration_points = static_cast<int>(n.integer_or("integration_points", 5, Bounds::closed(1, 9)));

@@ -46,6 +46,18 @@ struct LineMesh {
   std::optional<double> length;  ///< unstretched length (cables); default: the distance
 };
 
+/// An explicit mesh of a part: from a shell primitive (cylinder, box_section) or read from a Gmsh file.
+/// Element entries index `nodes`.
+struct ElementMesh {
+  std::vector<Point3> nodes;
+  std::vector<std::array<int, 4>> quads;  ///< shells, counter-clockwise seen from the normal side
+  std::vector<std::array<int, 2>> lines;  ///< cables, beams
+  /// Gmsh: the file (absolute path) and the node tags, so that parts of one file share their nodes by tag
+  /// rather than by coordinates. Empty for the primitives.
+  std::string source;
+  std::vector<long long> tags;
+};
+
 struct ConstraintSpec {
   std::vector<std::string> dofs;  ///< "x","y","z","rx","ry","rz"
   bool relaxation_only = false;
@@ -76,6 +88,8 @@ struct PartSpec {
   // shell: a rectangular (parallelogram) plate corner + i edge1/n1 + j edge2/n2
   Point3 plate_corner{}, plate_edge1{}, plate_edge2{};
   int plate_n1 = 1, plate_n2 = 1;
+  /// shell `cylinder` / `box_section` / `mesh`, cable or beam `mesh`: set instead of the plate or the line
+  std::optional<ElementMesh> mesh;
   double hourglass = 0.1;  ///< Belytschko-Tsay hourglass coefficient r
   // rigid
   RigidShapeSpec shape;
