@@ -197,6 +197,43 @@ TEST(GmshReader, PartsOfOneFileShareNodes) {
   EXPECT_NEAR(area, 1.0, 1e-15);
 }
 
+// A 2D beam from the physical curve: per-element rest length and angle from the nodes; the contact
+// interface gets the tributary length of each node.
+TEST(GmshReader, BeamIn2D) {
+  const auto dir = scratch("gmsh_beam");
+  std::filesystem::copy_file(kData + "/plate_2x2.msh", dir / "plate.msh");
+  write_text(dir / "case.yaml",
+             "case: t\ndimension: 2\ntime: {end: 1.0, output_interval: 0.1}\nmaterials:\n"
+             "  steel: {type: elastic, density: 7850, youngs_modulus: 2.1e11, poisson_ratio: 0.3}\n"
+             "parts:\n  - {name: b, type: beam, material: steel, thickness: 0.01, contact: true,\n"
+             "     mesh: {file: plate.msh, physical: edge}}\n");
+  const auto m = build_model<2>(load_case((dir / "case.yaml").string()));
+  ASSERT_EQ(m.nodes(), 3u);
+  ASSERT_EQ(m.beams.size(), 2u);
+  for (std::size_t e = 0; e < 2; ++e) {
+    EXPECT_NEAR(m.beams.rest_length[e], 0.5, 1e-15);
+    EXPECT_NEAR(m.beams.rest_angle[e], std::numbers::pi / 2, 1e-15);
+  }
+  ASSERT_EQ(m.interface_area.size(), 3u);
+  EXPECT_NEAR(m.interface_area[0] + m.interface_area[1] + m.interface_area[2], 1.0, 1e-15);
+  EXPECT_NEAR(m.interface_area[1], 0.5, 1e-15);
+  // a surface group is not a curve
+  write_text(dir / "bad.yaml",
+             "case: t\ndimension: 2\ntime: {end: 1.0, output_interval: 0.1}\nmaterials:\n"
+             "  steel: {type: elastic, density: 7850, youngs_modulus: 2.1e11, poisson_ratio: 0.3}\n"
+             "parts:\n  - {name: b, type: beam, material: steel, thickness: 0.01,\n"
+             "     mesh: {file: plate.msh, physical: plate}}\n");
+  try {
+    load_case((dir / "bad.yaml").string());
+    ADD_FAILURE() << "no error";
+  } catch (const CaseError& err) {
+    const std::string w = err.what();
+    EXPECT_NE(w.find("plate.msh"), std::string::npos) << w;
+    EXPECT_NE(w.find("a curve of lines"), std::string::npos) << w;
+    EXPECT_NE(w.find("bad.yaml:8"), std::string::npos) << w;  // who asked: the mesh: line
+  }
+}
+
 TEST(GmshReader, Errors) {
   const auto dir = scratch("gmsh_errors");
   const std::string good = read_text(kData + "/plate_2x2.msh");
