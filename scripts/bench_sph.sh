@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPH benchmark matrix (issue 2): particle-steps/s, mean neighbours and memory per particle for the 2D
 # and 3D dam breaks at about 1e4, 1e5 and (3D) 1e6 particles, on 1 and 2 threads. Each configuration runs
-# in its own process (clean peak memory). Writes a CSV (default bench_sph.csv) and prints a table.
+# in its own process (clean peak memory) and reports the fastest of 3 timed runs (the machine is shared).
+# Writes a CSV (default bench_sph.csv) and prints a table.
 # Usage: scripts/bench_sph.sh [BUILD_DIR] [OUT_CSV]
 set -euo pipefail
 build=${1:-build}
@@ -12,12 +13,12 @@ bench="$build/bin/wavestrike-sph-bench"
 run() {  # dim particles steps
   for t in 1 2; do "$bench" --dim "$1" --particles "$2" --threads "$t" --steps "$3" --warmup 3 >> "$out"; done
 }
-run 2 1e4 400
-run 2 1e5 60
-run 2 1e6 8
-run 3 1e4 150
-run 3 1e5 20
-run 3 1e6 4
+run 2 1e4 1000
+run 2 1e5 100
+run 2 1e6 10
+run 3 1e4 400
+run 3 1e5 40
+run 3 1e6 5
 /usr/bin/python3 - "$out" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))

@@ -92,13 +92,17 @@ geometry:
 }
 
 template <int D>
-int run(const wavestrike::sph::SphCase& c, int steps, int warmup, int threads, long base_kb) {
+int run(const wavestrike::sph::SphCase& c, int steps, int warmup, int repeats, int threads, long base_kb) {
   using namespace wavestrike;
   sph::Solver<D> s(c, sph::build_particles<D>(c));
   for (int k = 0; k < warmup; ++k) s.step(common::SimClock::to_ticks_floor(s.stable_time_step()));
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) s.step(common::SimClock::to_ticks_floor(s.stable_time_step()));
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The best of `repeats` timed runs: on a shared machine the fastest run is the one least disturbed.
+  double wall = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < steps; ++k) s.step(common::SimClock::to_ticks_floor(s.stable_time_step()));
+    wall = std::min(wall, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
   const double n = static_cast<double>(s.particles().size());
   std::printf("%d,%d,%.0f,%zu,%d,%.4f,%.4g,%.4g,%.2f,%.1f,%.1f\n", D, threads, n, s.fluid_count(), steps, wall,
               n * steps / wall, s.fluid_count() * steps / wall, s.mean_neighbours(), s.bytes() / n,
@@ -110,7 +114,7 @@ int run(const wavestrike::sph::SphCase& c, int steps, int warmup, int threads, l
 
 int main(int argc, char** argv) {
   CLI::App app{"wavestrike-sph-bench: particle-steps per second of the SPH step on a dam break"};
-  int dim = 2, threads = 1, steps = 50, warmup = 5;
+  int dim = 2, threads = 1, steps = 50, warmup = 5, repeats = 3;
   double particles = 1e4;
   bool header = false;
   app.add_option("--dim", dim, "2 or 3")->check(CLI::IsMember({2, 3}));
@@ -118,6 +122,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 256));
   app.add_option("--steps", steps, "timed steps")->check(CLI::Range(1, 1000000));
   app.add_option("--warmup", warmup, "untimed steps first")->check(CLI::Range(0, 1000000));
+  app.add_option("--repeats", repeats, "timed runs of --steps steps; the fastest is reported")->check(CLI::Range(1, 1000));
   app.add_flag("--header", header, "print the CSV header first");
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
@@ -126,5 +131,6 @@ int main(int argc, char** argv) {
                 "solver_bytes_per_particle,peak_rss_bytes_per_particle\n");
   const long base_kb = rss_kb();
   const auto c = wavestrike::sph::parse_sph_case(wavestrike::common::CaseNode::load_string(scene(dim, particles), "bench"));
-  return dim == 2 ? run<2>(c, steps, warmup, threads, base_kb) : run<3>(c, steps, warmup, threads, base_kb);
+  return dim == 2 ? run<2>(c, steps, warmup, repeats, threads, base_kb)
+                  : run<3>(c, steps, warmup, repeats, threads, base_kb);
 }
