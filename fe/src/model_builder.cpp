@@ -1,6 +1,7 @@
 // Builds the discrete model of a case: meshes from the primitives, lumped masses, rigid bodies with their
 // slaved surface nodes, boundary conditions, loads, springs and the contact interface.
 
+#include <array>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -301,10 +302,31 @@ Model<D> build_model(const CaseSpec& spec) {
     size = std::max(size, std::sqrt(d));
   }
   const Real merge_tol = 1e-6 * size;
+  // The lowest-numbered node within merge_tol of p, or -1. A hash of the nodes by cells of 2 merge_tol
+  // (the neighbouring cells hold every candidate) keeps this O(1) per lookup: the linear scan it replaces
+  // made building a 1e5-shell mesh quadratic. Nodes added by any path are indexed lazily.
+  const Real merge_cell = merge_tol > 0 ? 2 * merge_tol : 1.0;
+  std::map<std::array<long long, 3>, std::vector<int>> node_cells;
+  std::size_t indexed = 0;
+  auto cell_key = [&](const V& p, int dx, int dy, int dz) {
+    std::array<long long, 3> k{0, 0, 0};
+    const int off[3] = {dx, dy, dz};
+    for (int d = 0; d < D; ++d) k[d] = static_cast<long long>(std::floor(p[d] / merge_cell)) + off[d];
+    return k;
+  };
   auto find_existing = [&](const V& p) {
-    for (std::size_t i = 0; i < m.x0.size(); ++i)
-      if ((m.x0[i] - p).norm() <= merge_tol) return static_cast<int>(i);
-    return -1;
+    for (; indexed < m.x0.size(); ++indexed) node_cells[cell_key(m.x0[indexed], 0, 0, 0)].push_back(static_cast<int>(indexed));
+    int best = -1;
+    const int zr = D == 3 ? 1 : 0;
+    for (int dz = -zr; dz <= zr; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = node_cells.find(cell_key(p, dx, dy, dz));
+          if (it == node_cells.end()) continue;
+          for (const int i : it->second)
+            if ((m.x0[i] - p).norm() <= merge_tol && (best < 0 || i < best)) best = i;
+        }
+    return best;
   };
   // Nodes of an explicit mesh: a Gmsh node tag seen before in the same file is that node (parts of one file
   // share their nodes by tag, whatever the distance of other nodes); otherwise, as for the primitives, a node
