@@ -264,10 +264,19 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // failure checks on the elements (NaN, collapsed)
   for (std::size_t e = 0; e < m.trusses.size(); ++e)
     if (!std::isfinite(m.trusses.axial_force[e])) throw SolverFailure("truss", e, t, "non-finite axial force");
-  for (std::size_t e = 0; e < m.shells.size(); ++e) {
-    if (m.shells.status[e]) throw SolverFailure("shell", e, t, "inverted or degenerate element (area <= 0)");
-    if (!std::isfinite(m.shells.force[e][0]) || !std::isfinite(m.shells.force[e][3]))
-      throw SolverFailure("shell", e, t, "non-finite internal force");
+  {
+    // The first bad shell, found in parallel (a min reduction is exact, so the same shell is reported on
+    // any number of threads).
+    const long ns = static_cast<long>(m.shells.size());
+    long bad = ns;
+#pragma omp parallel for schedule(static) reduction(min : bad) if (ns > kParallelMin)
+    for (long e = 0; e < ns; ++e)
+      if (m.shells.status[e] || !std::isfinite(m.shells.force[e][0]) || !std::isfinite(m.shells.force[e][3]))
+        bad = std::min(bad, e);
+    if (bad < ns) {
+      if (m.shells.status[bad]) throw SolverFailure("shell", bad, t, "inverted or degenerate element (area <= 0)");
+      throw SolverFailure("shell", bad, t, "non-finite internal force");
+    }
   }
   for (std::size_t e = 0; e < m.beams.size(); ++e) {
     if (!std::isfinite(m.beams.axial_force[e]) || !std::isfinite(m.beams.force[e][2]))
@@ -287,7 +296,10 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   const bool starting = dt_prev_ == 0;  // first step from rest or from a relaxed state
 
   // ---- deformable nodes ----
-  for (std::size_t n = 0; n < m.nodes(); ++n) {
+  // The velocity update has no sums across nodes: parallel, and bitwise the same on any thread count.
+  const long n_nodes = static_cast<long>(m.nodes());
+#pragma omp parallel for schedule(static) if (n_nodes > kParallelMin)
+  for (long n = 0; n < n_nodes; ++n) {
     if (m.body[n] >= 0) continue;
     const V f = m.f_ext[n] - m.f_int[n];
     const V v_old = m.v[n];
