@@ -185,7 +185,13 @@ void Solver<D>::sort_by_cell() {
 template <int D>
 void Solver<D>::update_walls(Real t) {
   if (c_.motions.size() <= 1) return;
-  std::vector<Vec<D>> disp(c_.motions.size()), vel(c_.motions.size()), acc(c_.motions.size());
+  // Per-motion displacement, velocity and acceleration at t, in member scratch (no allocation per step).
+  auto& disp = motion_disp_;
+  auto& vel = motion_vel_;
+  auto& acc = motion_acc_;
+  disp.resize(c_.motions.size());
+  vel.resize(c_.motions.size());
+  acc.resize(c_.motions.size());
   for (std::size_t m = 0; m < c_.motions.size(); ++m) {
     disp[m] = to_vec<D>(c_.motions[m].displacement(t));
     vel[m] = to_vec<D>(c_.motions[m].velocity_at(t));

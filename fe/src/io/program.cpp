@@ -28,6 +28,21 @@ struct Options {
   bool check = false;
 };
 
+/// Points of the frame (the given nodes, in order) and their displacement and velocity fields.
+template <int D>
+std::pair<common::Field, common::Field> node_fields(const Model<D>& m, const std::vector<int>& ids,
+                                                     common::FieldFrame& f) {
+  common::Field disp{"displacement", 3, {}}, vel{"velocity", 3, {}};
+  for (int n : ids) {
+    for (int k = 0; k < D; ++k) f.points.push_back(m.x[n][k]);
+    for (int k = 0; k < 3; ++k) {
+      disp.values.push_back(k < D ? m.x[n][k] - m.x0[n][k] : 0.0);
+      vel.values.push_back(k < D ? m.v[n][k] : 0.0);
+    }
+  }
+  return {disp, vel};
+}
+
 template <int D>
 common::FieldFrame line_frame(const Solver<D>& s) {
   const auto& m = s.model();
@@ -50,14 +65,7 @@ common::FieldFrame line_frame(const Solver<D>& s) {
     for (int k : e) f.connectivity.push_back(use(k));
   for (const auto& e : m.beams.nodes)
     for (int k : e) f.connectivity.push_back(use(k));
-  common::Field disp{"displacement", 3, {}}, vel{"velocity", 3, {}};
-  for (int n : ids) {
-    for (int k = 0; k < D; ++k) f.points.push_back(m.x[n][k]);
-    for (int k = 0; k < 3; ++k) {
-      disp.values.push_back(k < D ? m.x[n][k] - m.x0[n][k] : 0.0);
-      vel.values.push_back(k < D ? m.v[n][k] : 0.0);
-    }
-  }
+  auto [disp, vel] = node_fields(m, ids, f);
   common::Field axial{"axial_force", 1, {}}, stress{"stress", 1, {}}, eps{"effective_plastic_strain", 1, {}};
   for (std::size_t e = 0; e < m.trusses.size(); ++e) {
     axial.values.push_back(m.trusses.axial_force[e]);
@@ -92,14 +100,7 @@ common::FieldFrame shell_frame(const Solver<D>& s) {
       }
       f.connectivity.push_back(map[k]);
     }
-  common::Field disp{"displacement", 3, {}}, vel{"velocity", 3, {}};
-  for (int n : ids) {
-    for (int k = 0; k < D; ++k) f.points.push_back(m.x[n][k]);
-    for (int k = 0; k < 3; ++k) {
-      disp.values.push_back(k < D ? m.x[n][k] - m.x0[n][k] : 0.0);
-      vel.values.push_back(k < D ? m.v[n][k] : 0.0);
-    }
-  }
+  auto [disp, vel] = node_fields(m, ids, f);
   common::Field vm{"von_mises_stress", 1, m.shells.max_von_mises},
       eps{"effective_plastic_strain", 1, m.shells.max_eps_bar};
   f.point_fields = {disp, vel};
@@ -114,15 +115,9 @@ common::FieldFrame rigid_frame(const Solver<D>& s) {
   f.dim = D;
   f.time = s.time();
   f.topology = "Polyvertex";
-  common::Field disp{"displacement", 3, {}}, vel{"velocity", 3, {}};
-  for (const auto& b : m.bodies)
-    for (int n : b.nodes) {
-      for (int k = 0; k < D; ++k) f.points.push_back(m.x[n][k]);
-      for (int k = 0; k < 3; ++k) {
-        disp.values.push_back(k < D ? m.x[n][k] - m.x0[n][k] : 0.0);
-        vel.values.push_back(k < D ? m.v[n][k] : 0.0);
-      }
-    }
+  std::vector<int> ids;
+  for (const auto& b : m.bodies) ids.insert(ids.end(), b.nodes.begin(), b.nodes.end());
+  auto [disp, vel] = node_fields(m, ids, f);
   f.point_fields = {disp, vel};
   return f;
 }

@@ -129,6 +129,7 @@ class Solver {
   // Per-thread neighbour buffers (candidates that passed the 2h test), grown as needed, never shrunk.
   std::vector<std::vector<std::uint32_t>> neighbour_buffer_;
   std::vector<char> scratch_;
+  std::vector<Vec<D>> motion_disp_, motion_vel_, motion_acc_;
   Vec<D> g_;
   Real h_, volume_, damping_ = 0, stable_dt_ = 0, initial_dt_ = 0;
   Real dt_prev_ = 0;  ///< length of the previous step [s]; 0 before the first step (forces an Euler step)
