@@ -1,6 +1,7 @@
 #include "wavestrike/coupling/mpi/link.hpp"
 
 #include <fmt/format.h>
+#include <sys/prctl.h>
 #include <time.h>
 
 #include <algorithm>
@@ -13,10 +14,29 @@ RemoteAbort::RemoteAbort(const AbortJob& m)
                                      m.reason)),
       message(m) {}
 
+namespace {
+long long monotonic_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+}  // namespace
+
+Backoff::Backoff() : start_ns_(monotonic_ns()) {
+  thread_local const bool slack_set = prctl(PR_SET_TIMERSLACK, 1000UL, 0, 0, 0) == 0;
+  (void)slack_set;
+}
+
+void Backoff::reset() {
+  us_ = 20;
+  start_ns_ = monotonic_ns();
+}
+
 void Backoff::sleep() {
+  if (monotonic_ns() - start_ns_ < spin_us * 1000) return;  // spin phase: probe again at once
   timespec ts{0, us_ * 1000};
   nanosleep(&ts, nullptr);
-  us_ = std::min<long>(us_ * 2, 200);
+  us_ = std::min<long>(us_ * 2, max_sleep_us);
 }
 
 void Link::send(MessageKind kind, Bytes bytes) {

@@ -28,15 +28,20 @@ class WaitTimeout : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Sleeps between probes: 20 us at first, doubling to 200 us, so short waits stay short and long
-/// waits cost almost no CPU.
+/// Waits between probes: polls without sleeping for the first `spin_us` of a wait (a reply that is
+/// already on its way costs no wake-up), then sleeps 20 us at first, doubling to `max_sleep_us`, so
+/// long waits cost almost no CPU. The thread's timer slack is set to 1 us on first use: Linux's
+/// default 50 us slack would stretch every 20 us sleep to about 70 us.
 class Backoff {
  public:
+  static constexpr long spin_us = 50, max_sleep_us = 100;
+  Backoff();
   void sleep();
-  void reset() { us_ = 20; }
+  void reset();
 
  private:
   long us_ = 20;
+  long long start_ns_ = 0;
 };
 
 class Link {
