@@ -50,7 +50,12 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   nodes.x.assign(nn, Vec<D>::Zero());
   nodes.v.assign(nn, Vec<D>::Zero());
   nodes.volume = setup.node_volumes;
-  if (root) solver->set_interface_nodes(&nodes);
+  if (root) {
+    solver->set_interface_nodes(&nodes);
+    if (c.contact.stiffness_from_gap())
+      spdlog::info("contact: K = {:.6g} Pa (n = {:g}, dp_avg = {:g} m) holds a particle {:g} dp from a flat wall at {:g} Pa",
+                   c.contact.stiffness, c.contact.exponent, c.contact.dp_avg, c.contact.gap, c.contact.design_pressure);
+  }
 
   std::optional<common::HistoryWriter> history;
   std::optional<common::FieldSeriesWriter> fields;
@@ -152,6 +157,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     s["wait_s"] = part.wait_seconds();
     s["compute_s"] = part.compute_seconds();
     s["contact_work_fluid"] = work_total;
+    s["contact_stiffness"] = c.contact.stiffness;
     s["metrics"] = nlohmann::json::object();
     common::write_text_atomic(opt.out_dir + "/summary.json", s.dump(2) + "\n");
   }

@@ -35,14 +35,14 @@ std::vector<Shape> parse_shape_list(const CaseNode& parent, const std::string& k
 // One list item: a mapping with exactly one shape key (box, circle, sphere, cylinder, tank, union,
 // difference) plus the caller's extra keys (e.g. motion).
 Shape parse_shape(const CaseNode& item, int dim, std::initializer_list<const char*> extra_keys) {
-  if (!item.is_map()) item.fail_here("expected a shape: one of box, circle, sphere, cylinder, tank, union, difference");
-  std::vector<std::string> allowed{"box", "circle", "sphere", "cylinder", "tank", "union", "difference"};
+  if (!item.is_map()) item.fail_here("expected a shape: one of box, circle, sphere, cylinder, tank, polygon, union, difference");
+  std::vector<std::string> allowed{"box", "circle", "sphere", "cylinder", "tank", "polygon", "union", "difference"};
   for (const char* k : extra_keys) allowed.emplace_back(k);
   item.allow_keys(allowed);
   int found = 0;
-  for (const char* k : {"box", "circle", "sphere", "cylinder", "tank", "union", "difference"}) found += item.has(k);
+  for (const char* k : {"box", "circle", "sphere", "cylinder", "tank", "polygon", "union", "difference"}) found += item.has(k);
   if (found != 1)
-    item.fail_here("each shape item needs exactly one of: box, circle, sphere, cylinder, tank, union, difference");
+    item.fail_here("each shape item needs exactly one of: box, circle, sphere, cylinder, tank, polygon, union, difference");
   Shape s;
   if (item.has("box") || item.has("tank")) {
     const bool tank = item.has("tank");
@@ -69,6 +69,25 @@ Shape parse_shape(const CaseNode& item, int dim, std::initializer_list<const cha
     s.kind = Shape::Kind::sphere;
     s.center = vec3(c, "center", dim);
     s.radius = c.real("radius", Bounds::positive());
+  } else if (item.has("polygon")) {
+    if (dim != 2) item.fail("polygon", "'polygon' is a 2D shape");
+    const CaseNode p = item.map("polygon");
+    p.allow_keys({"points"});
+    s.kind = Shape::Kind::polygon;
+    for (const CaseNode& pt : p.sequence("points")) {
+      if (!pt.is_sequence() || pt.yaml().size() != 2) pt.fail_here("expected a point [x, y]");
+      std::array<Real, 2> v{};
+      for (int d = 0; d < 2; ++d) {
+        try {
+          v[d] = pt.yaml()[d].as<double>();
+        } catch (const std::exception&) {
+          pt.fail_here("expected a number in the point");
+        }
+        if (!std::isfinite(v[d])) pt.fail_here("the point has a non-finite coordinate");
+      }
+      s.vertices.push_back(v);
+    }
+    if (s.vertices.size() < 3) p.fail("points", "a polygon needs at least 3 points");
   } else if (item.has("cylinder")) {
     const CaseNode c = item.map("cylinder");
     s.kind = Shape::Kind::cylinder;
@@ -285,6 +304,11 @@ SphCase parse_sph_case(const CaseNode& root) {
     root.fail("contact", "a case with a structure needs a contact section (stiffness, exponent, dp_avg)");
   if (c.contact.enabled && c.contact.dp_avg >= 2 * c.h())
     root.map("contact").fail("dp_avg", "must be below the kernel support 2h = " + std::to_string(2 * c.h()) + " m");
+  if (c.contact.enabled && c.contact.stiffness_from_gap()) {
+    if (c.contact.gap * c.dp >= 2 * c.h())
+      root.map("contact").fail("gap", "must be below the kernel support 2h / dp = " + std::to_string(2 * c.h() / c.dp));
+    c.contact.stiffness = contact_stiffness_for_gap(c.kernel, c.dim, c.h(), c.dp, c.contact);
+  }
 
   // Consistency checks that need several keys.
   const Real g = c.gravity_magnitude();

@@ -1,17 +1,56 @@
 #include "wavestrike/sph/contact.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace wavestrike::sph {
 
 ContactSettings parse_contact(const common::CaseNode& root, Real dp) {
   ContactSettings s;
   auto c = root.optional_map("contact");
   if (!c) return s;
-  c->allow_keys({"stiffness", "exponent", "dp_avg"});
+  c->allow_keys({"stiffness", "exponent", "dp_avg", "gap", "design_pressure"});
   s.enabled = true;
-  s.stiffness = c->real("stiffness", common::Bounds::positive());
+  if (c->has("gap") || c->has("design_pressure")) {
+    if (c->has("stiffness")) c->fail("stiffness", "give 'stiffness' or 'gap' and 'design_pressure', not both");
+    s.gap = c->real("gap", common::Bounds::positive());
+    s.design_pressure = c->real("design_pressure", common::Bounds::positive());
+  } else {
+    s.stiffness = c->real("stiffness", common::Bounds::positive());
+  }
   s.exponent = c->real_or("exponent", 4.0, common::Bounds::closed(1.0, 12.0));
   s.dp_avg = c->real_or("dp_avg", dp, common::Bounds::positive());
   return s;
+}
+
+namespace {
+template <int D, class K>
+Real wall_force_per_stiffness(const K& kernel, Real dp, Real d, const ContactSettings& s) {
+  // Midpoint rule over the wall within the support; the integrand is smooth (the kernels are C2).
+  const Real reach2 = kernel.support() * kernel.support() - d * d;
+  if (reach2 <= 0) return 0;
+  const Real reach = std::sqrt(reach2);
+  const int steps = 4000;
+  const Real drho = reach / steps;
+  Real sum = 0;
+  for (int k = 0; k < steps; ++k) {
+    const Real rho = (k + 0.5) * drho;
+    const Real r = std::sqrt(d * d + rho * rho);
+    const Real along = -kernel.grad_factor(r) * d;  // |dW/dr| d / r
+    const Real measure = D == 2 ? 2 * drho : 2 * M_PI * rho * drho;
+    sum += std::pow(kernel.value(r), s.exponent - 1) * along * measure;
+  }
+  return std::pow(dp, D) * s.dp_avg * s.exponent / std::pow(kernel.value(s.dp_avg), s.exponent) * sum;
+}
+}  // namespace
+
+Real contact_stiffness_for_gap(KernelType kernel, int dim, Real h, Real dp, const ContactSettings& s) {
+  const Real d = s.gap * dp;
+  const Real target = s.design_pressure * std::pow(dp, dim - 1);
+  const Real per_k = dim == 2 ? with_kernel<2>(kernel, h, [&](const auto& k) { return wall_force_per_stiffness<2>(k, dp, d, s); })
+                              : with_kernel<3>(kernel, h, [&](const auto& k) { return wall_force_per_stiffness<3>(k, dp, d, s); });
+  if (!(per_k > 0)) throw std::invalid_argument("contact gap beyond the kernel support");
+  return target / per_k;
 }
 
 }  // namespace wavestrike::sph

@@ -41,6 +41,18 @@ bool Shape::contains(const std::array<Real, 3>& x, int dim, Real dp) const {
       }
       return in_outer && !in_inner;
     }
+    case Kind::polygon: {
+      // Crossing-number test (a ray along +x); either orientation of the vertices works.
+      bool inside = false;
+      const std::size_t n = vertices.size();
+      for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const auto& a = vertices[i];
+        const auto& b = vertices[j];
+        if ((a[1] > x[1]) != (b[1] > x[1]) && x[0] < a[0] + (x[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]))
+          inside = !inside;
+      }
+      return inside;
+    }
     case Kind::union_of:
       for (const Shape& s : parts)
         if (s.contains(x, dim, dp)) return true;
@@ -83,6 +95,15 @@ void Shape::bounds(std::array<Real, 3>& lo, std::array<Real, 3>& hi, int dim, Re
         lo[d] = min[d] - layers * dp;
         hi[d] = max[d] + layers * dp;
       }
+      break;
+    case Kind::polygon:
+      lo = {std::numeric_limits<Real>::max(), std::numeric_limits<Real>::max(), 0};
+      hi = {std::numeric_limits<Real>::lowest(), std::numeric_limits<Real>::lowest(), 0};
+      for (const auto& v : vertices)
+        for (int d = 0; d < 2; ++d) {
+          lo[d] = std::min(lo[d], v[d]);
+          hi[d] = std::max(hi[d], v[d]);
+        }
       break;
     case Kind::union_of:
     case Kind::difference: {

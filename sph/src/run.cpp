@@ -52,21 +52,6 @@ double front_position(const ParticleSet<D>& p, double dp, double back_wall) {
   return xmax + 0.5 * dp - back_wall;
 }
 
-json plot_series(const std::string& label, const std::vector<double>& x, const std::vector<double>& y,
-                 const std::string& style) {
-  return json{{"label", label}, {"x", x}, {"y", y}, {"style", style}};
-}
-
-void render_plots(const std::string& out_dir) {
-  const std::string script = std::string(WAVESTRIKE_SCRIPTS_DIR) + "/plot_case.py";
-  if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) {
-    spdlog::warn("plots skipped: /usr/bin/python3 or {} not found", script);
-    return;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out_dir + "' > '" + out_dir + "/plot.log' 2>&1";
-  if (std::system(cmd.c_str()) != 0) spdlog::warn("plotting failed; see {}/plot.log", out_dir);
-}
-
 template <int D>
 int run_dim(const SphCase& c, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
@@ -310,8 +295,8 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
                        {"xlabel", "T = t sqrt(2g/a)"},
                        {"ylabel", "Z = x/a"},
                        {"series",
-                        {plot_series("wavestrike-sph", T, Z, "line"),
-                         plot_series("Martin & Moyce 1952 (n^2 = 2)", ref.column("T"), ref.column("Z"), "points")}}});
+                        {common::plot_series("wavestrike-sph", T, Z, "line"),
+                         common::plot_series("Martin & Moyce 1952 (n^2 = 2)", ref.column("T"), ref.column("Z"), "points")}}});
     }
     if (c.hydrostatic.enabled) {
       const auto& p = s.particles();
@@ -353,13 +338,13 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
                        {"xlabel", "depth below the initial free surface [m]"},
                        {"ylabel", "pressure [Pa]"},
                        {"series",
-                        {plot_series("wavestrike-sph (time-averaged particles)", all_depth, all_p, "points"),
-                         plot_series("Tait hydrostatic (exact)", ref_d, ref_p, "line")}}});
+                        {common::plot_series("wavestrike-sph (time-averaged particles)", all_depth, all_p, "points"),
+                         common::plot_series("Tait hydrostatic (exact)", ref_d, ref_p, "line")}}});
       plots.push_back({{"file", "surface_level.png"},
                        {"title", c.name + ": free-surface level"},
                        {"xlabel", "t [s]"},
                        {"ylabel", "surface level [m]"},
-                       {"series", {plot_series("wavestrike-sph", hist_t, hist_surface, "line")}}});
+                       {"series", {common::plot_series("wavestrike-sph", hist_t, hist_surface, "line")}}});
     }
     bool all_pass = true;
     for (const auto& m : metrics) all_pass = all_pass && m.pass;
@@ -375,7 +360,7 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
                    m.tolerance ? fmt::format("{:.4g}", *m.tolerance) : "-", m.pass ? "pass" : "FAIL");
     spdlog::info("wall {:.2f} s, {} steps, {:.3g} particle-steps/s on {} threads", summary["wall_s"].get<double>(),
                  steps_done, summary["particle_steps_per_s"].get<double>(), threads);
-    if (opt.plots && !plots.empty()) render_plots(dir);
+    if (opt.plots && !plots.empty()) common::render_plots(dir);
     return 0;
   } catch (const SphFailure& f) {
     spdlog::error("run stopped at t = {:.6g} s (step {}): {}{}", f.t, f.step, f.what(),

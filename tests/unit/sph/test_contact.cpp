@@ -83,4 +83,71 @@ TEST(Contact, ForcesAreEqualAndOpposite) {
   EXPECT_LT((on_particles + on_nodes).norm(), 1e-9 * on_nodes.norm());
 }
 
+// contact: {gap, design_pressure} sets K so that a particle gap*dp from a flat wall of nodes is held by
+// the pressure force p dp^(D-1). Checked with the solver's own discrete contact pass on one particle
+// over a wall of nodes much denser than the particles (spacing dp/20 in 2D, dp/10 in 3D), each node
+// carrying volume = its tributary area x dp_avg as the FE side gives it.
+template <int D>
+void check_gap_stiffness() {
+  const double dp = 0.01, gap = 0.75, p = 500.0;
+  const std::string dom = D == 2 ? "{min: [-0.1, -0.1], max: [0.1, 0.1]}" : "{min: [-0.1, -0.1, -0.1], max: [0.1, 0.1, 0.1]}";
+  const std::string box = D == 2 ? "{min: [0, 0], max: [0.01, 0.01]}" : "{min: [0, 0, 0], max: [0.01, 0.01, 0.01]}";
+  const std::string text = "name: gap\ndimension: " + std::to_string(D) +
+                           "\ntime: {end: 1.0, output_interval: 0.1}\n"
+                           "fluid: {density: 1000, sound_speed: 20, gravity: [" + (D == 2 ? "0, 0" : "0, 0, 0") +
+                           "]}\nnumerics: {particle_spacing: 0.01, h_over_dp: 1.3}\ngeometry:\n  domain: " + dom +
+                           "\n  fluid:\n    - box: " + box +
+                           "\ncontact: {exponent: 12, dp_avg: 0.01, gap: 0.75, design_pressure: 500}\n";
+  const SphCase c = parse_sph_case(common::CaseNode::load_string(text, "gap.yaml"));
+  ASSERT_GT(c.contact.stiffness, 0.0);
+  Solver<D> s(c, build_particles<D>(c));
+  ASSERT_EQ(s.particles().size(), 1u);
+  const Vec<D> xp = s.particles().x[0];
+  const double spacing = D == 2 ? dp / 20 : dp / 10, reach = 2 * c.h() + spacing;
+  const int m = static_cast<int>(std::ceil(reach / spacing));
+  InterfaceNodes<D> nodes;
+  for (int a = -m; a <= m; ++a)
+    for (int b = (D == 2 ? 0 : -m); b <= (D == 2 ? 0 : m); ++b) {
+      Vec<D> x = xp;
+      x[0] += a * spacing;
+      if (D == 3) x[1] += b * spacing;
+      x[D - 1] -= gap * dp;  // the wall is a plane below the particle
+      nodes.x.push_back(x);
+      nodes.v.push_back(Vec<D>::Zero());
+      nodes.volume.push_back(std::pow(spacing, D - 1) * c.contact.dp_avg);
+    }
+  s.set_interface_nodes(&nodes);
+  const Vec<D> a0 = s.particles().a[0];
+  s.update_contact();
+  const Vec<D> f = s.particles().mass[0] * (s.particles().a[0] - a0);
+  const double expected = p * std::pow(dp, D - 1);
+  EXPECT_NEAR(f[D - 1], expected, 2e-3 * expected);  // pushed away from the wall (+ along the last axis)
+  EXPECT_NEAR(f[0], 0.0, 1e-9 * expected);
+}
+
+TEST(Contact, StiffnessFromGapHoldsAParticleAtThePressureForce2D) { check_gap_stiffness<2>(); }
+TEST(Contact, StiffnessFromGapHoldsAParticleAtThePressureForce3D) { check_gap_stiffness<3>(); }
+
+TEST(Contact, GapAndStiffnessAreExclusive) {
+  const std::string text = R"(
+name: both
+dimension: 2
+time: {end: 1.0, output_interval: 0.1}
+fluid: {density: 1000, sound_speed: 20, gravity: [0, 0]}
+numerics: {particle_spacing: 0.01}
+geometry:
+  domain: {min: [-0.1, -0.1], max: [0.3, 0.3]}
+  fluid:
+    - box: {min: [0, 0], max: [0.1, 0.1]}
+contact: {stiffness: 2000.0, gap: 0.75, design_pressure: 500}
+)";
+  try {
+    parse_sph_case(common::CaseNode::load_string(text, "both.yaml"));
+    FAIL() << "accepted both stiffness and gap";
+  } catch (const common::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("both.yaml:11"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/common/real.hpp"
+#include "wavestrike/sph/kernels.hpp"
 
 namespace wavestrike::sph {
 
@@ -19,10 +20,25 @@ struct ContactSettings {
   Real stiffness = 0;   ///< K [Pa]
   Real exponent = 4;    ///< n (>= 1)
   Real dp_avg = 0;      ///< average particle-node spacing [m]; default the particle spacing
+  /// K given by the contact layer instead: `gap` (in particle spacings) is where a particle next to a
+  /// flat, densely noded wall is held at the fluid pressure `design_pressure` (contact_stiffness_for_gap).
+  Real gap = 0, design_pressure = 0;
+  bool stiffness_from_gap() const { return gap > 0; }
 };
 
-/// Parses the top-level `contact:` section (K, n, dp_avg) if present.
+/// Parses the top-level `contact:` section (K, n, dp_avg; or n, dp_avg, gap, design_pressure) if present.
 ContactSettings parse_contact(const common::CaseNode& root, Real dp);
+
+/// The stiffness K at which the contact force on a fluid particle (volume dp^D) a distance gap*dp from a
+/// flat wall of interface nodes equals the pressure force p dp^(D-1) that the fluid behind it exerts.
+/// The FE side gives each node the volume (tributary area) x dp_avg, so the nodes of a wall carry
+/// dp_avg of volume per unit area and the sum over nodes becomes an integral over the wall:
+///   F(d) = dp^D dp_avg K n / W(dp_avg)^n  INT W(r)^(n-1) |dW/dr| (d/r) dA,  r^2 = d^2 + rho^2.
+/// Why: the potential is soft, so a particle settles where contact and pressure balance. With K from
+/// a fixed stiffness that distance depends on the pressure (1.4 dp at 400 Pa for K = 5e7, n = 4 and
+/// dp = 5 mm), and every extra layer of gap adds displaced volume (a float rides high). A gap of dp/2
+/// at the body's pressure puts the particles where the continuum boundary of the fluid is.
+Real contact_stiffness_for_gap(KernelType kernel, int dim, Real h, Real dp, const ContactSettings& s);
 
 /// Interface nodes as the coupler sends them (positions, velocities, volumes), and the contact force
 /// the fluid exerts on each (the output of the SPH step).
