@@ -129,9 +129,14 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     j["wall_s"] = common::wall_seconds() - wall_start;
     j["interface_work"] = s.interface_work();
     std::vector<common::Metric> metrics;
+    nlohmann::json plots = nlohmann::json::array();
     for (const auto& ms : spec.metrics)
       for (std::size_t k = 0; k < probes.size(); ++k)
-        if (probes[k].spec().name == ms.probe) metrics.push_back(compute_metric(ms, series[k], relaxed[k]));
+        if (probes[k].spec().name == ms.probe) {
+          metrics.push_back(compute_metric(ms, series[k], relaxed[k]));
+          if (auto p = metric_plot(ms, series[k], metrics.back(), spec.name); !p.is_null()) plots.push_back(p);
+        }
+    j["plots"] = plots;
     bool pass = true;
     for (const auto& m : metrics) pass = pass && m.pass;
     j["metrics"] = common::metrics_to_json(metrics);
@@ -142,6 +147,8 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     common::write_text_atomic(out_dir + "/summary.json", j.dump(2) + "\n");
   }
   part.finalize();
+  // After finalize: the other programs need not wait for the pictures.
+  if (part.rank() == 0) common::render_plots(out_dir);
   return 0;
 }
 

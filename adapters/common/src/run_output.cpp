@@ -1,6 +1,9 @@
 #include "wavestrike/common/run_output.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -134,6 +137,21 @@ nlohmann::json metrics_to_json(const std::vector<Metric>& metrics) {
     j[m.name] = e;
   }
   return j;
+}
+
+nlohmann::json plot_series(const std::string& label, const std::vector<double>& x, const std::vector<double>& y,
+                           const std::string& style) {
+  return nlohmann::json{{"label", label}, {"x", x}, {"y", y}, {"style", style}};
+}
+
+void render_plots(const std::string& out_dir) {
+  const std::string script = std::string(WAVESTRIKE_SCRIPTS_DIR) + "/plot_case.py";
+  if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) {
+    spdlog::warn("plots skipped: /usr/bin/python3 or {} not found", script);
+    return;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out_dir + "' > '" + out_dir + "/plot.log' 2>&1";
+  if (std::system(cmd.c_str()) != 0) spdlog::warn("plotting failed; see {}/plot.log", out_dir);
 }
 
 }  // namespace wavestrike::common

@@ -480,12 +480,20 @@ ProbeSpec probe(const CaseNode& n, int dim) {
 }
 
 MetricSpec metric(const CaseNode& n) {
-  n.allow_keys({"name", "probe", "kind", "reference", "tolerance", "relative_tolerance", "window", "unit", "note"});
+  n.allow_keys({"name", "probe", "kind", "reference", "tolerance", "relative_tolerance", "window", "unit", "note",
+                "symmetry", "offset"});
   MetricSpec m;
   m.name = n.text("name");
   m.probe = n.text("probe");
-  m.kind = n.choice("kind", {"relaxed", "final", "final_magnitude", "max", "min", "mean", "amplitude", "frequency",
-                             "max_relative_drift"});
+  m.kind = n.choice("kind", {"relaxed", "final", "final_magnitude", "final_tilt", "max", "min", "mean", "amplitude",
+                             "frequency", "max_relative_drift"});
+  if (m.kind == "final_tilt") {
+    m.symmetry = n.real("symmetry", Bounds::positive());
+    m.offset = n.real_or("offset", 0.0);
+  } else {
+    for (const char* k : {"symmetry", "offset"})
+      if (n.has(k)) n.fail(k, "only a 'final_tilt' metric takes '" + std::string(k) + "'");
+  }
   if (n.has("reference")) m.reference = n.real("reference");
   if (n.has("tolerance")) m.tolerance = n.real("tolerance", Bounds::non_negative());
   if (n.has("relative_tolerance")) m.relative_tolerance = n.real("relative_tolerance", Bounds::non_negative());

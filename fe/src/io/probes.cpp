@@ -1,5 +1,7 @@
 #include "wavestrike/fe/io/probes.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,7 +37,7 @@ namespace {
 template <typename Vt>
 double component(const Vt& v, const std::string& c) {
   if (c == "x") return v[0];
-  if (c == "y") return v[1];
+  if (c == "y") return v.size() > 1 ? v[1] : 0.0;
   if (c == "z") return v.size() > 2 ? v[2] : (v.size() == 1 ? v[0] : 0.0);
   return v.norm();
 }
@@ -104,6 +106,42 @@ double series_frequency(const Series& s, double t0, double t1) {
   return (crossings.size() - 1) / (2.0 * (crossings.back() - crossings.front()));
 }
 
+namespace {
+// A body with an N-fold symmetry settles in one of N equivalent states: fold the tilt into
+// [0, symmetry) and report it from the face it is farther from (max(t, symmetry - t)), the
+// convention of the float references (a square at s = 1/4: 63.4 deg either way it rolled).
+double folded_tilt(const MetricSpec& spec, double angle) {
+  const double t = std::fmod(std::abs(spec.offset + angle), spec.symmetry);
+  return std::max(t, spec.symmetry - t);
+}
+}  // namespace
+
+nlohmann::json metric_plot(const MetricSpec& spec, const Series& s, const common::Metric& m,
+                           const std::string& case_name) {
+  if (!m.reference || s.t.empty() || spec.kind == "max_relative_drift") return nullptr;
+  std::vector<double> y = s.value;
+  for (double& v : y) {
+    if (spec.kind == "final_tilt") v = folded_tilt(spec, v);
+    if (spec.kind == "final_magnitude") v = std::abs(v);
+  }
+  const std::vector<double> span{s.t.front(), s.t.back()};
+  nlohmann::json series = nlohmann::json::array();
+  series.push_back(common::plot_series("wavestrike (" + spec.kind + " " + fmt::format("{:.4g}", m.value) + ")", s.t, y, "line"));
+  series.push_back(common::plot_series(fmt::format("reference {:.4g}", *m.reference), span,
+                                       {*m.reference, *m.reference}, "line"));
+  if (m.tolerance)
+    for (double sign : {-1.0, 1.0}) {
+      const double b = *m.reference + sign * *m.tolerance;
+      series.push_back(common::plot_series(fmt::format("reference {} {:.3g}", sign < 0 ? "-" : "+", *m.tolerance),
+                                           span, {b, b}, "line"));
+    }
+  return {{"file", spec.name + ".png"},
+          {"title", case_name + ": " + spec.name + (m.note.empty() ? "" : "\n" + m.note)},
+          {"xlabel", "t [s] (transient)"},
+          {"ylabel", spec.probe + (m.unit.empty() ? "" : " [" + m.unit + "]")},
+          {"series", series}};
+}
+
 common::Metric compute_metric(const MetricSpec& spec, const Series& s, double relaxed) {
   common::Metric m;
   m.name = spec.name;
@@ -118,6 +156,8 @@ common::Metric compute_metric(const MetricSpec& spec, const Series& s, double re
     v = s.value.empty() ? std::nan("") : s.value.back();
   } else if (spec.kind == "final_magnitude") {  // a symmetric problem may settle either way (a float's tilt)
     v = s.value.empty() ? std::nan("") : std::abs(s.value.back());
+  } else if (spec.kind == "final_tilt") {
+    if (!s.value.empty()) v = folded_tilt(spec, s.value.back());
   } else if (spec.kind == "amplitude") {
     v = series_amplitude(s, t0, t1);
   } else if (spec.kind == "frequency") {

@@ -145,11 +145,14 @@ struct ProbeSpec {
 struct MetricSpec {
   std::string name, probe;
   /// relaxed (value at the end of relaxation) | final | max | min | mean | amplitude | frequency |
-  /// max_relative_drift (max |p(t) - p(0)| / |p(0)|)
+  /// max_relative_drift (max |p(t) - p(0)| / |p(0)|) | final_tilt (see symmetry)
   std::string kind;
   std::optional<double> reference, tolerance, relative_tolerance;
   double window_start = 0;  ///< transient-time window for amplitude/frequency/min/max/mean
   std::optional<double> window_end;
+  /// final_tilt: the body's symmetry angle [deg] (90 for a square, 180 for a rectangle) and the tilt
+  /// of its reference face at the start [deg], added to the probe's rotation since the start
+  double symmetry = 0, offset = 0;
   std::string unit, note;
 };
 

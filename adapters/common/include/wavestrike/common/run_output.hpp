@@ -62,4 +62,14 @@ struct Metric {
 
 nlohmann::json metrics_to_json(const std::vector<Metric>& metrics);
 
+/// One curve of a plot that summary.json describes ("plots": file, title, xlabel, ylabel, series);
+/// style "line" or "points".
+nlohmann::json plot_series(const std::string& label, const std::vector<double>& x, const std::vector<double>& y,
+                           const std::string& style);
+
+/// Renders the plots described in OUT_DIR/summary.json (and a page of the history columns) with
+/// scripts/plot_case.py under Debian's /usr/bin/python3; a missing python or a failed plot is a
+/// warning (the run's results stand without their pictures), logged in OUT_DIR/plot.log.
+void render_plots(const std::string& out_dir);
+
 }  // namespace wavestrike::common

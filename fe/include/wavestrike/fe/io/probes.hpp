@@ -40,4 +40,10 @@ double series_frequency(const Series& s, double t0, double t1);
 /// Computes one metric. `relaxed` is the probe value at the end of relaxation.
 common::Metric compute_metric(const MetricSpec& spec, const Series& series, double relaxed);
 
+/// A plot (summary.json "plots" form, common::render_plots) of a metric's probe against time, in the
+/// metric's own terms (final_tilt folds every sample as it folds the last), with the reference and its
+/// tolerance band. Null for a metric without a reference.
+nlohmann::json metric_plot(const MetricSpec& spec, const Series& series, const common::Metric& m,
+                           const std::string& case_name);
+
 }  // namespace wavestrike::fe
