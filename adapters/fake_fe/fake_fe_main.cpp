@@ -46,18 +46,20 @@ struct FakeStructure {
   int nodes = 4;
   std::vector<double> origin, spacing, velocity;
   double volume = 1e-4, dt = 1.5e-5, dt_variation = 0.0;
+  double ramp = 0.0;  ///< [s] the speed rises as (1 - cos(pi t / ramp)) / 2 to `velocity` (0: at once)
   fake::Fault fault;
 
   static FakeStructure load(const std::string& file) {
     const auto root = common::CaseNode::load_file(file);
     const auto s = root.map("structure").map("fake");
-    s.allow_keys({"dim", "nodes", "origin", "spacing", "velocity", "volume", "dt", "dt_variation", "fault"});
+    s.allow_keys({"dim", "nodes", "origin", "spacing", "velocity", "ramp", "volume", "dt", "dt_variation", "fault"});
     FakeStructure f;
     f.dim = static_cast<int>(s.integer("dim", common::Bounds::closed(2, 3)));
     f.nodes = static_cast<int>(s.integer_or("nodes", 4, common::Bounds::closed(1, 1e7)));
     f.origin = s.reals("origin", f.dim);
     f.spacing = s.reals_or("spacing", std::vector<double>(f.dim, 0.1), f.dim);
     f.velocity = s.reals_or("velocity", std::vector<double>(f.dim, 0.0), f.dim);
+    f.ramp = s.real_or("ramp", 0.0, common::Bounds::non_negative());
     f.volume = s.real_or("volume", 1e-4, common::Bounds::positive());
     f.dt = s.real("dt", common::Bounds::positive());
     f.dt_variation = s.real_or("dt_variation", 0.0, common::Bounds::closed(0.0, 0.9));
@@ -93,6 +95,15 @@ int main(int argc, char** argv) {
     }
   }
   x = x0;
+  // The prescribed motion: speed factor and distance travelled (in units of `velocity`) at time t. A
+  // smooth start keeps the water from an impulsive (acoustic) load that no explicit scheme resolves well.
+  auto speed_factor = [&](double t) { return f.ramp > 0 && t < f.ramp ? 0.5 * (1 - std::cos(M_PI * t / f.ramp)) : 1.0; };
+  auto travel = [&](double t) {
+    if (f.ramp <= 0) return t;
+    if (t >= f.ramp) return t - 0.5 * f.ramp;
+    return 0.5 * t - f.ramp / (2 * M_PI) * std::sin(M_PI * t / f.ramp);
+  };
+  for (std::size_t i = 0; i < n; ++i) v[i] = f.velocity[i % f.dim] * speed_factor(0.0);
   p.set_interface_nodes(ids, x0, volumes, f.dim);
   p.initialize();
 
@@ -122,7 +133,8 @@ int main(int argc, char** argv) {
     elapsed_ticks += w->dt_ticks;
     const double t = common::SimClock::seconds(elapsed_ticks);
     for (std::size_t i = 0; i < n; ++i) {
-      const double x_new = x0[i] + v[i] * t;
+      const double x_new = x0[i] + f.velocity[i % f.dim] * travel(t);
+      v[i] = f.velocity[i % f.dim] * speed_factor(t);
       work += force[i] * (x_new - x[i]);
       impulse[i % f.dim] += force[i] * w->dt();
       x[i] = x_new;
@@ -143,6 +155,7 @@ int main(int argc, char** argv) {
   s["ranks"] = p.size();
   std::vector<common::Metric> metrics;
   metrics.push_back({"contact_work", work, {}, {}, true, "J", "sum of F . dx over the windows, as the FE applied it"});
+  metrics.push_back({"impulse_x", impulse[0], {}, {}, true, "N s", "sum of F_x dt"});
   metrics.push_back({"impulse_y", impulse[1], {}, {}, true, "N s", "sum of F_y dt"});
   s["metrics"] = common::metrics_to_json(metrics);
   if (p.rank() == 0) common::write_text_atomic(out_dir + "/summary.json", s.dump(2) + "\n");

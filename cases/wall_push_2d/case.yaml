@@ -3,7 +3,7 @@
 name: wall_push_2d
 dimension: 2
 time:
-  end: 0.15
+  end: 0.3
   output_interval: 0.005
   fields_interval: 0.025
 fluid:
@@ -19,17 +19,21 @@ geometry:
   walls:
     - tank: {min: [0, 0], max: [0.4, 0.3], layers: 3}
 contact:
-  stiffness: 1.0e8
-  exponent: 4
+  # K from the contact layer: the last particle column (x = 0.2975) is held 0.75 dp from the wall at the
+  # mean hydrostatic pressure on it, rho g H / 2 = 736 Pa (as for the floats; docs/notes/issue-4.md)
+  exponent: 12
   dp_avg: 0.005
+  gap: 0.75
+  design_pressure: 736
 structure:
   backend: fake
   fake:
     dim: 2
     nodes: 100
-    origin: [0.3025, 0.00125]
+    origin: [0.30125, 0.00125]   # 0.75 dp from the last particle column: the contact layer at rest
     spacing: [0.0, 0.0025]
     velocity: [-0.3, 0.0]
+    ramp: 0.1                # smooth start over 0.1 s (an impulsive one is a water hammer, rho c0 v)
     volume: 1.25e-5          # node spacing x dp_avg (m^2 per metre of width)
     dt: 1.0e-4
 coupling:

@@ -4,19 +4,29 @@ target_include_directories(wavestrike-fake-sph PRIVATE ${PROJECT_SOURCE_DIR}/ada
 target_link_libraries(wavestrike-fake-sph PRIVATE wavestrike::coupling wavestrike::common CLI11::CLI11
   nlohmann_json::nlohmann_json wavestrike::build_flags)
 
-# One gtest program; each test runs one mpirun job (a few seconds at most) with mpirun --timeout 30.
-add_executable(coupler_integration_tests test_coupled_job.cpp test_launcher.cpp)
-target_link_libraries(coupler_integration_tests PRIVATE wavestrike::common GTest::gtest_main
-  nlohmann_json::nlohmann_json wavestrike::build_flags)
-target_compile_definitions(coupler_integration_tests PRIVATE
-  WAVESTRIKE_MPIEXEC="${MPIEXEC_EXECUTABLE}"
-  WAVESTRIKE_COUPLER_EXE="$<TARGET_FILE:wavestrike-coupler>"
-  WAVESTRIKE_FAKE_SPH_EXE="$<TARGET_FILE:wavestrike-fake-sph>"
-  WAVESTRIKE_FAKE_FE_EXE="$<TARGET_FILE:wavestrike-fake-fe>"
-  WAVESTRIKE_LAUNCHER_EXE="$<TARGET_FILE:wavestrike>"
-  WAVESTRIKE_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/runs")
-add_dependencies(coupler_integration_tests wavestrike wavestrike-coupler wavestrike-fake-sph wavestrike-fake-fe)
+# A gtest program of coupled jobs: the programs it starts are compile definitions.
+function(wavestrike_job_tests target)
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE wavestrike::common GTest::gtest_main nlohmann_json::nlohmann_json
+    wavestrike::build_flags)
+  target_compile_definitions(${target} PRIVATE
+    WAVESTRIKE_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+    WAVESTRIKE_COUPLER_EXE="$<TARGET_FILE:wavestrike-coupler>"
+    WAVESTRIKE_FAKE_SPH_EXE="$<TARGET_FILE:wavestrike-fake-sph>"
+    WAVESTRIKE_FAKE_FE_EXE="$<TARGET_FILE:wavestrike-fake-fe>"
+    WAVESTRIKE_LAUNCHER_EXE="$<TARGET_FILE:wavestrike>"
+    WAVESTRIKE_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/runs"
+    WAVESTRIKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${target} wavestrike wavestrike-coupler wavestrike-fake-sph wavestrike-fake-fe wavestrike-sph)
+endfunction()
+
+# Each test runs one mpirun job (a few seconds at most) with mpirun --timeout 30.
+wavestrike_job_tests(coupler_integration_tests test_coupled_job.cpp test_launcher.cpp)
 gtest_discover_tests(coupler_integration_tests PROPERTIES LABELS integration TIMEOUT 60)
+
+# The real wavestrike-sph with the fake FE (5-25 s each on 2 cores; the launcher's --timeout is 120 s).
+wavestrike_job_tests(coupler_real_sph_tests test_real_sph.cpp)
+gtest_discover_tests(coupler_real_sph_tests PROPERTIES LABELS integration TIMEOUT 180)
 
 # wavestrike-coupler --check: validates the coupling section without MPI.
 add_test(NAME coupler_check_good_case

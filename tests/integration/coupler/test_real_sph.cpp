@@ -1,0 +1,68 @@
+// The real wavestrike-sph coupled to the fake FE back end through `wavestrike run`: a wall of interface
+// nodes pushed at 0.3 m/s (smooth 0.1 s start) into water. Checked against physics, not earlier output:
+// the force on the wall starts at the hydrostatic 1/2 rho g H^2 and grows; and on a free block with no
+// gravity or walls the fluid's momentum change equals minus the impulse on the wall (Newton's third
+// law through the contact potential, summed over the windows).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "job_runner.hpp"
+#include "wavestrike/common/run_output.hpp"
+
+using namespace wavestrike::test;
+
+namespace {
+JobResult launch_real(const std::string& case_file, const std::string& out) {
+  return run_command(std::string(WAVESTRIKE_LAUNCHER_EXE) + " run " + case_file + " --out " + out + " --timeout 120");
+}
+
+double mean_over(const std::vector<double>& t, const std::vector<double>& f, double t0, double t1) {
+  double s = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) {
+      s += f[i];
+      ++n;
+    }
+  return n ? s / n : std::nan("");
+}
+}  // namespace
+
+TEST(RealSph, WallPushedIntoStillWaterFeelsHydrostaticThenGrowingForce) {
+  const std::string dir = test_dir("real_sph_wall_push");
+  const JobResult r = launch_real(std::string(WAVESTRIKE_SOURCE_DIR) + "/cases/wall_push_2d/case.yaml", dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto h = wavestrike::common::CsvTable::read(dir + "/out/sph/history.csv");
+  const auto t = h.column("t"), f = h.column("contact_force_x");
+  const double rho = 1000, g = 9.81, depth = 0.15;
+  const double hydrostatic = 0.5 * rho * g * depth * depth;  // 110.4 N/m
+  // Before the wall has moved (speed < 3 % of full at t = 0.01 s), the water only leans on it.
+  const double early = mean_over(t, f, 0.002, 0.01);
+  EXPECT_NEAR(early, hydrostatic, 0.15 * hydrostatic) << "early force " << early;
+  // Pushing: dynamic pressure and water piling up in front of the wall add to it.
+  const double middle = mean_over(t, f, 0.10, 0.15), late = mean_over(t, f, 0.25, 0.30);
+  EXPECT_GT(late, middle) << "force did not grow: " << middle << " -> " << late;
+  EXPECT_GT(late, 1.3 * hydrostatic) << late;
+  const auto s = read_json(dir + "/out/summary.json");
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_EQ(s["participants"]["sph"], "ok");
+}
+
+TEST(RealSph, FluidMomentumChangeEqualsImpulse) {
+  const std::string dir = test_dir("real_sph_free_block");
+  const JobResult r = launch_real(std::string(WAVESTRIKE_SOURCE_DIR) +
+                                      "/tests/integration/coupler/cases/wall_push_free_block.yaml",
+                                  dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto h = wavestrike::common::CsvTable::read(dir + "/out/sph/history.csv");
+  const auto px = h.column("fluid_momentum_x"), py = h.column("fluid_momentum_y");
+  const auto fe = read_json(dir + "/out/fe/summary.json");
+  const double jx = fe["metrics"]["impulse_x"]["value"], jy = fe["metrics"]["impulse_y"]["value"];
+  ASSERT_GT(std::abs(jx), 1.0) << "the wall barely touched the water";
+  // The fluid started at rest; the contact is the only external force on it.
+  EXPECT_NEAR(px.back(), -jx, 0.01 * std::abs(jx));
+  EXPECT_NEAR(py.back(), -jy, 0.01 * std::abs(jx));
+}
