@@ -9,6 +9,7 @@ import csv
 import json
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -22,9 +23,12 @@ def plot_described(out_dir, summary):
         for s in p["series"]:
             if s.get("style") == "points":
                 ax.plot(s["x"], s["y"], "o", ms=3, label=s["label"])
+            elif s.get("style") == "dashed":
+                ax.plot(s["x"], s["y"], "--", lw=1.0, color="0.45", label=s["label"])
             else:
                 ax.plot(s["x"], s["y"], "-", lw=1.5, label=s["label"])
-        ax.set_title(p.get("title", ""))
+        title = "\n".join(textwrap.fill(line, 90) for line in p.get("title", "").split("\n"))
+        ax.set_title(title, fontsize=9)
         ax.set_xlabel(p.get("xlabel", ""))
         ax.set_ylabel(p.get("ylabel", ""))
         ax.grid(True, alpha=0.3)

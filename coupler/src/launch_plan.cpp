@@ -95,6 +95,8 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   const std::string coupler = program_path(o.bin_dir, "wavestrike-coupler");
   const std::string fe = program_path(o.bin_dir, backend->program);
   p.programs = {coupler, sph, fe};
+  if (o.sph_program == LaunchOptions{}.sph_program) p.preflight.push_back(sph);
+  if (backend->has_check) p.preflight.push_back(fe);
   p.coupler_out = o.out_dir + "/coupler";
   p.sph_out = o.out_dir + "/sph";
   p.fe_out = o.out_dir + "/fe";

@@ -61,6 +61,27 @@ pid_t spawn(const std::vector<std::string>& argv, int& read_fd) {
   return pid;
 }
 
+/// `program --check CASE` for every program that can validate its part of the case, before anything
+/// starts: a bad structure or fluid section is then exit 2 with the program's own file:line:key message,
+/// not an aborted MPI job. Returns false (and has printed why) if one of them refuses the case.
+bool preflight(const coupler::LaunchPlan& plan, const std::string& case_file) {
+  for (const std::string& program : plan.preflight) {
+    const std::string cmd = "'" + program + "' --check '" + case_file + "' 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return true;  // cannot check: the job itself will report
+    std::string out;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+    const int status = pclose(pipe);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::fprintf(stderr, "wavestrike: %s --check refused the case:\n%s",
+                   std::filesystem::path(program).filename().c_str(), out.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
 int run(const coupler::CouplingCase& c, const coupler::LaunchPlan& plan) {
   const double start = common::wall_seconds();
   int fd = -1;
@@ -173,6 +194,7 @@ int main(int argc, char** argv) {
     std::printf("%s\n", plan.command_line().c_str());
     return 0;
   }
+  if (!preflight(plan, o.case_file)) return common::kExitBadInput;
   try {
     common::make_output_dir(o.out_dir);
     std::fprintf(stderr, "wavestrike: %s: %s, %d sph rank%s x %d thread%s%s\n", c.name.c_str(),

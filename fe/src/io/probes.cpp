@@ -133,7 +133,7 @@ nlohmann::json metric_plot(const MetricSpec& spec, const Series& s, const common
     for (double sign : {-1.0, 1.0}) {
       const double b = *m.reference + sign * *m.tolerance;
       series.push_back(common::plot_series(fmt::format("reference {} {:.3g}", sign < 0 ? "-" : "+", *m.tolerance),
-                                           span, {b, b}, "line"));
+                                           span, {b, b}, "dashed"));
     }
   return {{"file", spec.name + ".png"},
           {"title", case_name + ": " + spec.name + (m.note.empty() ? "" : "\n" + m.note)},

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 
 #include "job_runner.hpp"
@@ -65,4 +67,22 @@ TEST(RealSph, FluidMomentumChangeEqualsImpulse) {
   // The fluid started at rest; the contact is the only external force on it.
   EXPECT_NEAR(px.back(), -jx, 0.01 * std::abs(jx));
   EXPECT_NEAR(py.back(), -jy, 0.01 * std::abs(jx));
+}
+
+// The launcher runs `wavestrike-sph --check` and `wavestrike-fe --check` before the job: a bad structure
+// section is exit 2 with the FE's file:line:key message, and nothing is started or written.
+TEST(RealSph, BadStructureSectionIsRefusedBeforeTheJobStarts) {
+  const std::string dir = test_dir("real_sph_bad_structure");
+  std::ifstream in(std::string(WAVESTRIKE_SOURCE_DIR) + "/cases/float_rectangle/case.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("mass: 2.5");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 9, "mass: -2.5");
+  const std::string c = write_file(dir + "/case.yaml", text);
+  const JobResult r = launch_real(c, dir + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("key 'structure.parts[0].mass'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("wavestrike-fe --check refused the case"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+  EXPECT_LT(r.wall_s, 10.0);
 }

@@ -11,11 +11,12 @@ struct Backend {
   const char* name;     ///< the value of structure.backend
   const char* program;  ///< the executable, found next to the `wavestrike` launcher
   const char* what;
+  bool has_check;       ///< `program --check CASE` validates the structure section (the launcher runs it first)
 };
 
 inline constexpr Backend kBackends[] = {
-    {"fe", "wavestrike-fe", "wavestrike's explicit FE program"},
-    {"fake", "wavestrike-fake-fe", "prescribed node motion, for tests of the coupling"},
+    {"fe", "wavestrike-fe", "wavestrike's explicit FE program", true},
+    {"fake", "wavestrike-fake-fe", "prescribed node motion, for tests of the coupling", false},
 };
 
 /// The back end called `name`, or nullptr.

@@ -28,6 +28,8 @@ struct LaunchPlan {
   int sph_threads = 1;            ///< OMP_NUM_THREADS of each SPH rank
   bool oversubscribe = false;
   std::vector<std::string> programs;  ///< every program the command runs (to check they exist)
+  /// Programs that validate the case with `--check` before the job starts (bad input: exit 2, nothing run)
+  std::vector<std::string> preflight;
   std::string sph_out, fe_out, coupler_out;
 
   /// Role of MPI_COMM_WORLD rank r: "coupler", "sph" or "fe".
