@@ -23,5 +23,5 @@ target_link_libraries(wavestrike-fe PRIVATE wavestrike::fe wavestrike::coupling 
 
 if(WAVESTRIKE_BUILD_BENCHMARKS)
   add_executable(wavestrike-fe-bench bench/bench_shells.cpp)
-  target_link_libraries(wavestrike-fe-bench PRIVATE wavestrike::fe wavestrike::build_flags)
+  target_link_libraries(wavestrike-fe-bench PRIVATE wavestrike::fe CLI11::CLI11 wavestrike::build_flags)
 endif()

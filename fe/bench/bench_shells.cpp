@@ -4,17 +4,19 @@
 // (element kernels, gather, nodal update, energies) counts.
 #include <omp.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "wavestrike/fe/case_spec.hpp"
 #include "wavestrike/fe/solver.hpp"
 
 using namespace wavestrike::fe;
 
-static double run(int n, int threads, long long& steps, double& plastic) {
+static double run(int n, int threads, long long element_steps, long long& steps, double& plastic) {
   omp_set_num_threads(threads);
   // simply supported square plate (edges: z fixed) under a body load five times its yield-line collapse load
   // (24 M0 / L^2, M0 = sigma_y t^2 / 4): it yields in bending within a few hundred steps
@@ -32,7 +34,7 @@ static double run(int n, int threads, long long& steps, double& plastic) {
   Solver<3> s(spec);
   const double dt = s.stable_time_step();
   const long long elem = static_cast<long long>(s.model().elements());
-  steps = std::max<long long>(20, 1e7 / elem);  // ~1e7 element-steps per run (min 20 steps)
+  steps = std::max<long long>(20, element_steps / elem);  // ~element_steps per run (min 20 steps)
   (void)dt;
   for (int k = 0; k < 5; ++k) s.step_ticks(s.stable_step_ticks());  // warm-up
   const auto t0 = std::chrono::steady_clock::now();
@@ -42,14 +44,22 @@ static double run(int n, int threads, long long& steps, double& plastic) {
   return elem * steps / wall;
 }
 
-int main() {
+int main(int argc, char** argv) {
+  CLI::App app{"wavestrike-fe-bench: element-steps per second of the explicit FE step on a J2 shell plate"};
+  std::vector<int> sides{32, 100, 316}, thread_counts{1, 2};
+  double element_steps = 1e7;
+  app.add_option("--sides", sides, "plates of n x n shells (default 32 100 316)")->check(CLI::Range(2, 4000));
+  app.add_option("--threads", thread_counts, "OpenMP thread counts (default 1 2)")->check(CLI::Range(1, 256));
+  app.add_option("--element-steps", element_steps, "timed element-steps per run (default 1e7; min 20 steps)")
+      ->check(CLI::Range(1e3, 1e12));
+  CLI11_PARSE(app, argc, argv);
   std::printf("# Belytschko-Tsay shells, J2 (linear hardening), 5 integration points; element-steps per second\n");
   std::printf("%10s %8s %8s %16s %16s %12s\n", "elements", "threads", "steps", "elem-steps/s", "per thread", "plastic_J");
-  for (int n : {32, 100, 316}) {
-    for (int threads : {1, 2}) {
+  for (int n : sides) {
+    for (int threads : thread_counts) {
       long long steps;
       double plastic;
-      const double rate = run(n, threads, steps, plastic);
+      const double rate = run(n, threads, static_cast<long long>(element_steps), steps, plastic);
       std::printf("%10d %8d %8lld %16.3e %16.3e %12.3e\n", n * n, threads, steps, rate, rate / threads, plastic);
       std::fflush(stdout);
     }
