@@ -5,7 +5,8 @@
 
 namespace wavestrike::fe {
 
-Hardening::Hardening(Real yield, Real slope) : strain_{0.0}, stress_{yield}, slope_{slope} {}
+Hardening::Hardening(Real yield, Real slope)
+    : strain_{0.0}, stress_{yield}, slope_{slope}, linear_(true), yield_(yield), slope0_(slope) {}
 
 Hardening::Hardening(std::vector<Real> plastic_strain, std::vector<Real> stress)
     : strain_(std::move(plastic_strain)), stress_(std::move(stress)) {
@@ -15,15 +16,16 @@ Hardening::Hardening(std::vector<Real> plastic_strain, std::vector<Real> stress)
   for (std::size_t k = 0; k + 1 < strain_.size(); ++k)
     slope_[k] = (stress_[k + 1] - stress_[k]) / (strain_[k + 1] - strain_[k]);
   slope_.back() = slope_[slope_.size() - 2];  // continued with the last slope
+  linear_ = false;
 }
 
-Real Hardening::flow_stress(Real eps_p) const {
+Real Hardening::table_flow_stress(Real eps_p) const {
   std::size_t k = 0;
   while (k + 1 < strain_.size() && eps_p >= strain_[k + 1]) ++k;
   return stress_[k] + slope_[k] * (eps_p - strain_[k]);
 }
 
-Real Hardening::slope(Real eps_p) const {
+Real Hardening::table_slope(Real eps_p) const {
   std::size_t k = 0;
   while (k + 1 < strain_.size() && eps_p >= strain_[k + 1]) ++k;
   return slope_[k];
@@ -46,6 +48,7 @@ J2Material J2Material::elastic(Real e, Real nu) {
   m.poisson_ratio = nu;
   m.shear_modulus = e / (2 * (1 + nu));
   m.bulk_modulus = e / (3 * (1 - 2 * nu));
+  m.plane_modulus = e / (1 - nu * nu);
   return m;
 }
 
@@ -94,64 +97,50 @@ Real J2Material::stress_1d(Real eps, Real& eps_plastic, Real& eps_bar, Real modu
   return sigma;
 }
 
-Real J2Material::stress_plane(Real* sig, const Real* de, Real& eps_bar) const {
+Real J2Material::return_plane(Real& s11, Real& s22, Real& s12, Real& eps_bar) const {
   const Real e = youngs_modulus, nu = poisson_ratio, g = shear_modulus;
-  const Real c = e / (1 - nu * nu);
-  Real s11 = sig[0] + c * (de[0] + nu * de[1]);
-  Real s22 = sig[1] + c * (nu * de[0] + de[1]);
-  Real s12 = sig[2] + g * de[2];
-  Real dep = 0;
-  if (plastic) {
-    const Real q_trial = std::sqrt(s11 * s11 + s22 * s22 - s11 * s22 + 3 * s12 * s12);
-    const Real y0 = hardening.flow_stress(eps_bar);
-    if (q_trial > y0) {
-      constexpr Real r2 = 1.4142135623730950488;
-      const Real a1 = (s11 + s22) / r2, a2 = (s22 - s11) / r2, a3 = s12;
-      const Real k1 = e / (2 * (1 - nu)), k2 = 3 * g;
-      auto q_of = [&](Real mu, Real& dq) {
-        const Real b1 = a1 / (1 + mu * k1), b2 = a2 / (1 + mu * k2), b3 = a3 / (1 + mu * k2);
-        const Real q = std::sqrt(0.5 * b1 * b1 + 1.5 * b2 * b2 + 3 * b3 * b3);
-        const Real dq2 = -b1 * b1 * k1 / (1 + mu * k1) - 3 * b2 * b2 * k2 / (1 + mu * k2) -
-                         6 * b3 * b3 * k2 / (1 + mu * k2);
-        dq = dq2 / (2 * q);
-        return q;
-      };
-      // g(mu) = q(mu) - sigma_bar(eps_bar + mu q(mu)) is decreasing; bracket [0, hi], Newton inside.
-      Real lo = 0, hi = 1.0 / k2, mu = 0;
-      for (int it = 0; it < 200; ++it) {
-        Real dq;
-        const Real q = q_of(hi, dq);
-        if (q - hardening.flow_stress(eps_bar + hi * q) < 0) break;
-        hi *= 2;
-      }
-      for (int it = 0; it < 100; ++it) {
-        Real dq;
-        const Real q = q_of(mu, dq);
-        const Real lam = mu * q;
-        const Real gval = q - hardening.flow_stress(eps_bar + lam);
-        if (gval > 0) lo = mu; else hi = mu;
-        const Real dg = dq - hardening.slope(eps_bar + lam) * (q + mu * dq);
-        Real next = mu - gval / dg;
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (std::abs(next - mu) <= 1e-15 * std::max(mu, Real(1e-300)) || hi - lo <= 1e-16 * hi) {
-          mu = next;
-          break;
-        }
-        mu = next;
-      }
-      Real dq;
-      const Real q = q_of(mu, dq);
-      const Real b1 = a1 / (1 + mu * k1), b2 = a2 / (1 + mu * k2), b3 = a3 / (1 + mu * k2);
-      s11 = (b1 - b2) / r2;
-      s22 = (b1 + b2) / r2;
-      s12 = b3;
-      dep = mu * q;
-      eps_bar += dep;
-    }
+  constexpr Real r2 = 1.4142135623730950488;
+  const Real a1 = (s11 + s22) / r2, a2 = (s22 - s11) / r2, a3 = s12;
+  const Real k1 = e / (2 * (1 - nu)), k2 = 3 * g;
+  auto q_of = [&](Real mu, Real& dq) {
+    const Real b1 = a1 / (1 + mu * k1), b2 = a2 / (1 + mu * k2), b3 = a3 / (1 + mu * k2);
+    const Real q = std::sqrt(0.5 * b1 * b1 + 1.5 * b2 * b2 + 3 * b3 * b3);
+    const Real dq2 = -b1 * b1 * k1 / (1 + mu * k1) - 3 * b2 * b2 * k2 / (1 + mu * k2) -
+                     6 * b3 * b3 * k2 / (1 + mu * k2);
+    dq = dq2 / (2 * q);
+    return q;
+  };
+  // g(mu) = q(mu) - sigma_bar(eps_bar + mu q(mu)) is decreasing; bracket [0, hi], Newton inside.
+  Real lo = 0, hi = 1.0 / k2, mu = 0;
+  for (int it = 0; it < 200; ++it) {
+    Real dq;
+    const Real q = q_of(hi, dq);
+    if (q - hardening.flow_stress(eps_bar + hi * q) < 0) break;
+    hi *= 2;
   }
-  sig[0] = s11;
-  sig[1] = s22;
-  sig[2] = s12;
+  for (int it = 0; it < 100; ++it) {
+    Real dq;
+    const Real q = q_of(mu, dq);
+    const Real lam = mu * q;
+    const Real gval = q - hardening.flow_stress(eps_bar + lam);
+    if (gval > 0) lo = mu; else hi = mu;
+    const Real dg = dq - hardening.slope(eps_bar + lam) * (q + mu * dq);
+    Real next = mu - gval / dg;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - mu) <= 1e-15 * std::max(mu, Real(1e-300)) || hi - lo <= 1e-16 * hi) {
+      mu = next;
+      break;
+    }
+    mu = next;
+  }
+  Real dq;
+  const Real q = q_of(mu, dq);
+  const Real b1 = a1 / (1 + mu * k1), b2 = a2 / (1 + mu * k2), b3 = a3 / (1 + mu * k2);
+  s11 = (b1 - b2) / r2;
+  s22 = (b1 + b2) / r2;
+  s12 = b3;
+  const Real dep = mu * q;
+  eps_bar += dep;
   return dep;
 }
 
