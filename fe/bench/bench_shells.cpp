@@ -16,6 +16,8 @@
 
 using namespace wavestrike::fe;
 
+static bool print_energies = false;
+
 static double run(int n, int threads, long long element_steps, long long& steps, double& plastic) {
   omp_set_num_threads(threads);
   // simply supported square plate (edges: z fixed) under a body load five times its yield-line collapse load
@@ -41,6 +43,11 @@ static double run(int n, int threads, long long element_steps, long long& steps,
   for (long long k = 0; k < steps; ++k) s.step_ticks(s.stable_step_ticks());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   plastic = s.energies().plastic;
+  if (print_energies) {
+    const auto& en = s.energies();
+    std::printf("# %d shells, %d threads: plastic %.17g internal %.17g kinetic %.17g hourglass %.17g external %.17g\n",
+                n * n, threads, en.plastic, en.internal, en.kinetic, en.hourglass, en.external_work);
+  }
   return elem * steps / wall;
 }
 
@@ -52,6 +59,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", thread_counts, "OpenMP thread counts (default 1 2)")->check(CLI::Range(1, 256));
   app.add_option("--element-steps", element_steps, "timed element-steps per run (default 1e7; min 20 steps)")
       ->check(CLI::Range(1e3, 1e12));
+  app.add_flag("--energies", print_energies, "print the energies at the end of each run to 17 digits (to check that a "
+               "change leaves the results bitwise the same)");
   CLI11_PARSE(app, argc, argv);
   std::printf("# Belytschko-Tsay shells, J2 (linear hardening), 5 integration points; element-steps per second\n");
   std::printf("%10s %8s %8s %16s %16s %12s\n", "elements", "threads", "steps", "elem-steps/s", "per thread", "plastic_J");
