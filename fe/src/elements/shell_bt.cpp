@@ -135,7 +135,7 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     const Real* zq = gauss_table().z[points[e]];
     const Real* wq = gauss_table().w[points[e]];
     Real nxx = 0, nyy = 0, nxy = 0, mxx = 0, myy = 0, mxy = 0, qx = 0, qy = 0;
-    Real energy = 0, plastic = 0, max_ep = 0, max_vm = 0;
+    Real energy = 0, plastic = 0, max_ep = 0, max_vm2 = 0;  // max_vm2: the largest squared von Mises stress
     for (int k = 0; k < points[e]; ++k) {
       const Real z = 0.5 * t * zq[k], w = 0.5 * t * wq[k];  // [m]
       Real* s = &stress[(static_cast<std::size_t>(e) * kMaxThickness + k) * kStress];
@@ -149,10 +149,11 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
       // internal energy, trapezoidal in strain, per unit area
       energy += w * (0.5 * (old[0] + s[0]) * de[0] + 0.5 * (old[1] + s[1]) * de[1] + 0.5 * (old[2] + s[2]) * de[2] +
                      0.5 * (old[3] + s[3]) * gxz * dt + 0.5 * (old[4] + s[4]) * gyz * dt);
-      if (mat.plastic)
+      // (an elastic point adds exactly 0: skipping it changes no bit)
+      if (ep != ep_old)
         plastic += w * 0.5 * (mat.hardening.flow_stress(ep_old) + mat.hardening.flow_stress(ep)) * (ep - ep_old);
       max_ep = std::max(max_ep, ep);
-      max_vm = std::max(max_vm, std::sqrt(s[0] * s[0] + s[1] * s[1] - s[0] * s[1] + 3 * s[2] * s[2]));
+      max_vm2 = std::max(max_vm2, s[0] * s[0] + s[1] * s[1] - s[0] * s[1] + 3 * s[2] * s[2]);
       nxx += w * s[0];
       nyy += w * s[1];
       nxy += w * s[2];
@@ -165,7 +166,7 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     strain_energy[e] += a * energy;
     plastic_work[e] += a * plastic;
     max_eps_bar[e] = max_ep;
-    max_von_mises[e] = max_vm;
+    max_von_mises[e] = std::sqrt(max_vm2);  // sqrt is monotonic: the same as the largest square root
     // nodal internal forces and moments = d(power)/d(velocity), local frame
     Real f[4][5];
     for (int i = 0; i < 4; ++i) {
@@ -217,11 +218,13 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
       }
     }
     // stable step (LS-DYNA): characteristic length = area / longest side, plate wave speed
-    Real lmax = 0;
+    Real l2max = 0;
     for (int i = 0; i < 4; ++i) {
       const int j = (i + 1) % 4;
-      lmax = std::max(lmax, std::hypot(xh[j] - xh[i], yh[j] - yh[i]));
+      const Real dx = xh[j] - xh[i], dy = yh[j] - yh[i];
+      l2max = std::max(l2max, dx * dx + dy * dy);  // no std::hypot: no over/underflow at element sizes
     }
+    const Real lmax = std::sqrt(l2max);
     const Real c = std::sqrt(ym / (density[e] * (1 - mat.poisson_ratio * mat.poisson_ratio)));
     stable_dt[e] = a / lmax / c;
   }
