@@ -30,6 +30,29 @@ template <int D>
 Real cross2(const Vec<D>& a, const Vec<D>& b) {
   return a[0] * b[1] - a[1] * b[0];
 }
+
+/// Sums over [0, n) that do not depend on the number of threads: body(i, acc) adds item i into the K
+/// accumulators of its chunk; the chunks are kSumChunk items (a constant, not the thread count) summed in
+/// item order, then the chunk sums are added in chunk order. One chunk (n <= kSumChunk) is the plain serial
+/// sum. `scratch` must hold at least chunks(n) entries (allocated once, not per step).
+constexpr long kSumChunk = 1024;
+constexpr long sum_chunks(long n) { return (n + kSumChunk - 1) / kSumChunk; }
+template <int K, class Body>
+std::array<Real, K> chunked_sum(long n, std::vector<std::array<Real, 8>>& scratch, Body&& body) {
+  static_assert(K <= 8);
+  const long chunks = sum_chunks(n);
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (long c = 0; c < chunks; ++c) {
+    std::array<Real, K> acc{};
+    const long end = std::min(n, (c + 1) * kSumChunk);
+    for (long i = c * kSumChunk; i < end; ++i) body(i, acc);
+    for (int k = 0; k < K; ++k) scratch[c][k] = acc[k];
+  }
+  std::array<Real, K> total{};
+  for (long c = 0; c < chunks; ++c)
+    for (int k = 0; k < K; ++k) total[k] += scratch[c][k];
+  return total;
+}
 }  // namespace
 
 template <int D>
@@ -44,6 +67,7 @@ Solver<D>::Solver(const CaseSpec& spec) : spec_(spec), model_(build_model<D>(spe
   body_damp_prev_.assign(model_.bodies.size(), Model_::V::Zero());
   body_damp_rot_prev_.assign(model_.bodies.size(), Model_::W::Zero());
   for (const auto& p : model_.prescribed) driven_[p.node] |= p.dofs;
+  sum_scratch_.assign(sum_chunks(static_cast<long>(std::max(model_.nodes(), model_.elements()))) + 1, {});
   update_slaved_nodes();
   compute_forces(0.0);  // element lengths, stable steps
   update_stable_step();
@@ -206,12 +230,30 @@ void Solver<D>::update_stable_step() {
       elem = static_cast<int>(e);
       kind = "beam";
     }
-  for (std::size_t e = 0; e < m.shells.size(); ++e)
-    if (m.shells.stable_dt[e] < dt) {
-      dt = m.shells.stable_dt[e];
-      elem = static_cast<int>(e);
-      kind = "shell";
+  {
+    // the smallest shell step and the first shell that has it, as the serial scan finds them: per fixed
+    // chunk in parallel, then the chunks in order with the same strict comparison
+    const long ns = static_cast<long>(m.shells.size()), chunks = sum_chunks(ns);
+#pragma omp parallel for schedule(static) if (ns > kParallelMin)
+    for (long c = 0; c < chunks; ++c) {
+      Real best = std::numeric_limits<Real>::infinity();
+      long at = -1;
+      const long end = std::min(ns, (c + 1) * kSumChunk);
+      for (long e = c * kSumChunk; e < end; ++e)
+        if (m.shells.stable_dt[e] < best) {
+          best = m.shells.stable_dt[e];
+          at = e;
+        }
+      sum_scratch_[c][0] = best;
+      sum_scratch_[c][1] = static_cast<Real>(at);
     }
+    for (long c = 0; c < chunks; ++c)
+      if (sum_scratch_[c][0] < dt) {
+        dt = sum_scratch_[c][0];
+        elem = static_cast<int>(sum_scratch_[c][1]);
+        kind = "shell";
+      }
+  }
   auto node_mass = [&](int n) { return m.body[n] >= 0 ? m.bodies[m.body[n]].mass : m.mass[n]; };
   for (std::size_t i = 0; i < m.springs.size(); ++i) {
     const auto& s = m.springs[i];
@@ -324,8 +366,14 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     for (int k = 0; k < D; ++k)
       if (p.dofs >> k & 1u) m.v[p.node][k] = scale * p.velocity[k];
   }
-  for (std::size_t n = 0; n < m.nodes(); ++n) {
-    if (m.body[n] >= 0) continue;
+  // Energy bookkeeping per node: per-node results, and sums in fixed chunks (thread-count independent).
+  const auto node_sums = chunked_sum<5>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 5>& acc) {
+    Real& w_ext = acc[0];
+    Real& w_if = acc[1];
+    Real& w_damp = acc[2];
+    Real& ke_new = acc[3];
+    Real& ke_cross = acc[4];
+    if (m.body[n] >= 0) return;
     const V v_old = v_scratch_[n], v_new = m.v[n];
     const V f = m.f_ext[n] - m.f_int[n];
     const V v_bar = 0.5 * (v_old + v_new);
@@ -370,7 +418,12 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
       ke_new += 0.5 * m.rot_inertia[n] * w_new.squaredNorm();
       ke_cross += 0.5 * m.rot_inertia[n] * w_new.dot(starting ? W(2 * w_old - w_new) : w_old);
     }
-  }
+  });
+  w_ext = node_sums[0];
+  w_if = node_sums[1];
+  w_damp = node_sums[2];
+  ke_new = node_sums[3];
+  ke_cross = node_sums[4];
 
   // ---- rigid bodies ----
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
@@ -446,10 +499,16 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // ---- energies at t^n ----
   Real internal = 0, plastic = 0, damper = 0, hourglass = 0;
   for (std::size_t i = 0; i < m.trusses.size(); ++i) internal += m.trusses.strain_energy[i];
-  for (std::size_t i = 0; i < m.shells.size(); ++i) {
-    internal += m.shells.strain_energy[i];
-    plastic += m.shells.plastic_work[i];
-    hourglass += m.shells.hourglass_energy[i];
+  {
+    const auto sh = chunked_sum<3>(static_cast<long>(m.shells.size()), sum_scratch_,
+                                   [&](long i, std::array<Real, 3>& acc) {
+                                     acc[0] += m.shells.strain_energy[i];
+                                     acc[1] += m.shells.plastic_work[i];
+                                     acc[2] += m.shells.hourglass_energy[i];
+                                   });
+    internal += sh[0];
+    plastic += sh[1];
+    hourglass += sh[2];
   }
   for (std::size_t i = 0; i < m.beams.size(); ++i) {
     internal += m.beams.strain_energy[i];
@@ -477,7 +536,8 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   ke_half_ = ke_new;
 
   // ---- drift ----
-  for (std::size_t n = 0; n < m.nodes(); ++n) {
+#pragma omp parallel for schedule(static) if (n_nodes > kParallelMin)
+  for (long n = 0; n < n_nodes; ++n) {
     if (m.body[n] >= 0) continue;
     m.x[n] += dt * m.v[n];
     if (m.has_rotation[n]) m.rot[n] += dt * m.omega[n];
@@ -487,13 +547,17 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     b.drift_rotation(dt);
   }
   update_slaved_nodes();
-  for (std::size_t n = 0; n < m.nodes(); ++n)
-    if (!m.x[n].allFinite()) {
-      int elem = -1;
-      if (m.adjacency_start[n + 1] > m.adjacency_start[n]) elem = m.adjacency[m.adjacency_start[n]] >> 4;
-      throw SolverFailure("node", static_cast<long long>(n), t,
-                          "non-finite position (first attached element " + std::to_string(elem) + ")");
-    }
+  long first_bad = n_nodes;  // the first non-finite node (a min reduction: the same node on any thread count)
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (n_nodes > kParallelMin)
+  for (long n = 0; n < n_nodes; ++n)
+    if (!m.x[n].allFinite()) first_bad = std::min(first_bad, n);
+  if (first_bad < n_nodes) {
+    const long n = first_bad;
+    int elem = -1;
+    if (m.adjacency_start[n + 1] > m.adjacency_start[n]) elem = m.adjacency[m.adjacency_start[n]] >> 4;
+    throw SolverFailure("node", static_cast<long long>(n), t,
+                        "non-finite position (first attached element " + std::to_string(elem) + ")");
+  }
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi)
     if (!m.bodies[bi].x_cg.allFinite() || !m.bodies[bi].angular_momentum.allFinite())
       throw SolverFailure("body", static_cast<long long>(bi), t, "non-finite rigid-body state");

@@ -102,12 +102,20 @@ TEST(Solver, OneAndTwoThreadsAreBitwiseIdentical) {
     omp_set_num_threads(threads);
     Solver<3> s(spec);
     for (int k = 0; k < 60; ++k) s.step_ticks(s.stable_step_ticks());
-    return std::make_pair(s.model().x, s.energies().internal);
+    return std::make_pair(s.model().x, s.energies());
   };
   const auto a = run(1), b = run(2);
   ASSERT_EQ(a.first.size(), b.first.size());
   for (std::size_t i = 0; i < a.first.size(); ++i)
     for (int k = 0; k < 3; ++k) ASSERT_EQ(a.first[i][k], b.first[i][k]) << "node " << i;
-  EXPECT_EQ(a.second, b.second);
-  EXPECT_GT(a.second, 0.0);
+  // every energy: the nodal sums are in fixed chunks (4225 nodes: five chunks), the element sums likewise
+  EXPECT_EQ(a.second.internal, b.second.internal);
+  EXPECT_EQ(a.second.kinetic, b.second.kinetic);
+  EXPECT_EQ(a.second.external_work, b.second.external_work);
+  EXPECT_EQ(a.second.hourglass, b.second.hourglass);
+  EXPECT_EQ(a.second.plastic, b.second.plastic);
+  EXPECT_EQ(a.second.damping_work, b.second.damping_work);
+  EXPECT_EQ(a.second.initial, b.second.initial);
+  EXPECT_GT(a.second.internal, 0.0);
+  EXPECT_GT(a.second.kinetic, 0.0);
 }

@@ -15,6 +15,7 @@
 //
 // Units SI. Vectors are flat arrays of D components per interface node, in the order of interface_nodes().
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -143,6 +144,7 @@ class Solver {
   std::vector<typename Model_::V> damp_prev_, body_damp_prev_;  ///< relaxation damping force at t^{n-1}
   std::vector<typename Model_::W> damp_rot_prev_, body_damp_rot_prev_;
   std::vector<unsigned> driven_;  ///< dofs with a prescribed velocity, per node
+  std::vector<std::array<Real, 8>> sum_scratch_;  ///< per-chunk partial sums of the energy bookkeeping
   Real damping_acc_ = 0, damper_baseline_ = 0;
 };
 
