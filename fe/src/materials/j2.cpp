@@ -1,6 +1,7 @@
 #include "wavestrike/fe/materials/j2.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace wavestrike::fe {
@@ -123,6 +124,10 @@ Real J2Material::return_plane(Real& s11, Real& s22, Real& s12, Real& eps_bar) co
     const Real q = q_of(mu, dq);
     const Real lam = mu * q;
     const Real gval = q - hardening.flow_stress(eps_bar + lam);
+    // Converged when the residual is at the rounding of q and sigma_bar (a few ulp of q). The tests on the
+    // step below alone are out of reach for small increments (mu k << 1): there the rounding of g moves mu
+    // by ~1e-16 / (mu k) relative, and the loop then ran ~14 Newton steps per return (shell bench).
+    if (std::abs(gval) <= 8 * std::numeric_limits<Real>::epsilon() * q) break;
     if (gval > 0) lo = mu; else hi = mu;
     const Real dg = dq - hardening.slope(eps_bar + lam) * (q + mu * dq);
     Real next = mu - gval / dg;
