@@ -367,7 +367,8 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
       if (p.dofs >> k & 1u) m.v[p.node][k] = scale * p.velocity[k];
   }
   // Energy bookkeeping per node: per-node results, and sums in fixed chunks (thread-count independent).
-  const auto node_sums = chunked_sum<5>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 5>& acc) {
+  const auto node_sums = chunked_sum<5>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 5>& acc)
+                                                                     __attribute__((always_inline)) {
     Real& w_ext = acc[0];
     Real& w_if = acc[1];
     Real& w_damp = acc[2];

@@ -54,6 +54,8 @@ void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip
   thickness.push_back(t);
   density.push_back(rho);
   hourglass_ratio.push_back(hourglass);
+  const J2Material& mat = materials.at(static_cast<std::size_t>(material_id));
+  wave_speed.push_back(std::sqrt(mat.youngs_modulus / (rho * (1 - mat.poisson_ratio * mat.poisson_ratio))));
   stress.insert(stress.end(), kMaxThickness * kStress, 0.0);
   eps_bar.insert(eps_bar.end(), kMaxThickness, 0.0);
   hourglass_force.push_back({});
@@ -225,8 +227,7 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
       l2max = std::max(l2max, dx * dx + dy * dy);  // no std::hypot: no over/underflow at element sizes
     }
     const Real lmax = std::sqrt(l2max);
-    const Real c = std::sqrt(ym / (density[e] * (1 - mat.poisson_ratio * mat.poisson_ratio)));
-    stable_dt[e] = a / lmax / c;
+    stable_dt[e] = a / lmax / wave_speed[e];
   }
 }
 

@@ -25,6 +25,7 @@ struct ShellSet {
   std::vector<std::array<int, 4>> nodes;
   std::vector<int> material, points, part;
   std::vector<Real> thickness, density, hourglass_ratio;
+  std::vector<Real> wave_speed;  ///< plate wave speed sqrt(E / (rho (1 - nu^2))) [m/s], from the material at add()
   // state
   std::vector<Real> stress, eps_bar;        ///< n * kMaxThickness * kStress, n * kMaxThickness
   std::vector<std::array<Real, 5>> hourglass_force;  ///< generalised hourglass forces (local)
@@ -35,6 +36,7 @@ struct ShellSet {
   std::vector<std::uint8_t> status;  ///< 0 ok, 1 inverted / degenerate
 
   std::size_t size() const { return nodes.size(); }
+  /// Appends an element; materials[material_id] must exist.
   void add(const std::array<int, 4>& n, int material_id, Real t, int nip, Real rho, Real hourglass, int part_id);
   /// Lumped translational mass and rotary inertia per node of element e at its initial area.
   Real node_mass(std::size_t e, Real area0) const { return 0.25 * density[e] * thickness[e] * area0; }
