@@ -59,8 +59,7 @@ template <int D>
 Solver<D>::Solver(const CaseSpec& spec) : spec_(spec), model_(build_model<D>(spec)) {
   body_force_prev_.assign(model_.bodies.size(), Model_::V::Zero());
   body_torque_prev_.assign(model_.bodies.size(), Model_::W::Zero());
-  v_scratch_.assign(model_.nodes(), Model_::V::Zero());
-  w_scratch_.assign(model_.nodes(), Model_::W::Zero());
+  v_prescribed_.assign(model_.nodes(), Model_::V::Zero());
   driven_.assign(model_.nodes(), 0u);
   damp_prev_.assign(model_.nodes(), Model_::V::Zero());
   damp_rot_prev_.assign(model_.nodes(), Model_::W::Zero());
@@ -334,40 +333,20 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // damped central difference: m (v+ - v-) = dt (f - c m (v+ + v-)/2)
   const Real d_minus = 1 - 0.5 * c * dt_avg, d_plus = 1 + 0.5 * c * dt_avg;
   const double t_half = t + 0.5 * dt;
-  Real w_ext = 0, w_if = 0, w_damp = 0, ke_new = 0, ke_cross = 0;
+  Real w_ext = 0, w_if = 0, w_damp = 0, ke_new = 0, ke_cross = 0;  // set by the node pass
   const bool starting = dt_prev_ == 0;  // first step from rest or from a relaxed state
 
   // ---- deformable nodes ----
-  // The velocity update has no sums across nodes: parallel, and bitwise the same on any thread count.
-  const long n_nodes = static_cast<long>(m.nodes());
-#pragma omp parallel for schedule(static) if (n_nodes > kParallelMin)
-  for (long n = 0; n < n_nodes; ++n) {
-    if (m.body[n] >= 0) continue;
-    const V f = m.f_ext[n] - m.f_int[n];
-    const V v_old = m.v[n];
-    const unsigned fx = m.fixed[n];
-    V v_new;
-    for (int k = 0; k < D; ++k)
-      v_new[k] = (fx >> k & 1u) ? 0.0 : (d_minus * v_old[k] + dt_avg * f[k] / m.mass[n]) / d_plus;
-    m.v[n] = v_new;
-    if (m.has_rotation[n]) {
-      const W mo = m.m_ext[n] - m.m_int[n];
-      const W w_old = m.omega[n];
-      w_scratch_[n] = w_old;
-      W w_new;
-      for (int k = 0; k < R; ++k)
-        w_new[k] = (fx >> (D + k) & 1u) ? 0.0 : (d_minus * w_old[k] + dt_avg * mo[k] / m.rot_inertia[n]) / d_plus;
-      m.omega[n] = w_new;
-    }
-    v_scratch_[n] = v_old;
-  }
+  // One pass: velocity update, reactions, energy bookkeeping and drift. Per-node results only, and the sums
+  // in fixed chunks (chunked_sum), so the state and the energies are bitwise the same on any thread count.
+  // The prescribed velocities at t^{n+1/2} first (few entries, in list order: a later entry wins).
   for (const auto& p : m.prescribed) {
     const Real scale = relaxing ? 0.0 : (p.curve >= 0 ? m.curves[p.curve].at(t_half) : 1.0);
     for (int k = 0; k < D; ++k)
-      if (p.dofs >> k & 1u) m.v[p.node][k] = scale * p.velocity[k];
+      if (p.dofs >> k & 1u) v_prescribed_[p.node][k] = scale * p.velocity[k];
   }
-  // Energy bookkeeping per node: per-node results, and sums in fixed chunks (thread-count independent).
-  const auto node_sums = chunked_sum<5>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 5>& acc)
+  const long n_nodes = static_cast<long>(m.nodes());
+  const auto node_sums = chunked_sum<6>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 6>& acc)
                                                                      __attribute__((always_inline)) {
     Real& w_ext = acc[0];
     Real& w_if = acc[1];
@@ -375,11 +354,18 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     Real& ke_new = acc[3];
     Real& ke_cross = acc[4];
     if (m.body[n] >= 0) return;
-    const V v_old = v_scratch_[n], v_new = m.v[n];
     const V f = m.f_ext[n] - m.f_int[n];
+    const V v_old = m.v[n];
+    const unsigned fx = m.fixed[n], driven = driven_[n];
+    V v_new;
+    for (int k = 0; k < D; ++k)
+      v_new[k] = (driven >> k & 1u) ? v_prescribed_[n][k]
+                 : (fx >> k & 1u)   ? 0.0
+                                    : (d_minus * v_old[k] + dt_avg * f[k] / m.mass[n]) / d_plus;
+    m.v[n] = v_new;
     const V v_bar = 0.5 * (v_old + v_new);
     // reaction of the constrained (fixed or prescribed) dofs: what the support adds so that m dv/dt = f + R
-    const unsigned constrained = m.fixed[n] | driven_[n];
+    const unsigned constrained = fx | driven;
     V reaction = V::Zero(), damp = V::Zero();
     for (int k = 0; k < D; ++k) {
       if (constrained >> k & 1u)
@@ -400,13 +386,20 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     ke_new += 0.5 * m.mass[n] * v_new.squaredNorm();
     // at a start the leapfrog's v^{-1/2} is v0 - a dt/2 = 2 v0 - v^{1/2} (see the baseline note below)
     ke_cross += 0.5 * m.mass[n] * v_new.dot(starting ? V(2 * v_old - v_new) : v_old);
+    // drift: x^{n+1} = x^n + dt v^{n+1/2}
+    m.x[n] += dt * v_new;
+    if (!m.x[n].allFinite()) acc[5] += 1;
     if (m.has_rotation[n]) {
-      const W w_new = m.omega[n], w_old = w_scratch_[n];
       const W mo = m.m_ext[n] - m.m_int[n];
+      const W w_old = m.omega[n];
+      W w_new;
+      for (int k = 0; k < R; ++k)
+        w_new[k] = (fx >> (D + k) & 1u) ? 0.0 : (d_minus * w_old[k] + dt_avg * mo[k] / m.rot_inertia[n]) / d_plus;
+      m.omega[n] = w_new;
       const W w_bar = 0.5 * (w_old + w_new);
       W mr = W::Zero(), damp_r = W::Zero();
       for (int k = 0; k < R; ++k) {
-        if (m.fixed[n] >> (D + k) & 1u)
+        if (fx >> (D + k) & 1u)
           mr[k] = m.rot_inertia[n] * (w_new[k] - w_old[k]) / dt_avg - mo[k];
         else
           damp_r[k] = c * m.rot_inertia[n] * w_bar[k];
@@ -418,6 +411,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
       m.m_work_prev[n] = m_work;
       ke_new += 0.5 * m.rot_inertia[n] * w_new.squaredNorm();
       ke_cross += 0.5 * m.rot_inertia[n] * w_new.dot(starting ? W(2 * w_old - w_new) : w_old);
+      m.rot[n] += dt * w_new;
     }
   });
   w_ext = node_sums[0];
@@ -425,6 +419,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   w_damp = node_sums[2];
   ke_new = node_sums[3];
   ke_cross = node_sums[4];
+  const bool non_finite_node = node_sums[5] > 0;
 
   // ---- rigid bodies ----
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
@@ -537,21 +532,18 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   ke_half_ = ke_new;
 
   // ---- drift ----
-#pragma omp parallel for schedule(static) if (n_nodes > kParallelMin)
-  for (long n = 0; n < n_nodes; ++n) {
-    if (m.body[n] >= 0) continue;
-    m.x[n] += dt * m.v[n];
-    if (m.has_rotation[n]) m.rot[n] += dt * m.omega[n];
-  }
+  // (deformable nodes moved in the pass above)
   for (auto& b : m.bodies) {
     b.x_cg += dt * b.v_cg;
     b.drift_rotation(dt);
   }
   update_slaved_nodes();
   long first_bad = n_nodes;  // the first non-finite node (a min reduction: the same node on any thread count)
+  if (non_finite_node || !m.bodies.empty()) {
 #pragma omp parallel for schedule(static) reduction(min : first_bad) if (n_nodes > kParallelMin)
-  for (long n = 0; n < n_nodes; ++n)
-    if (!m.x[n].allFinite()) first_bad = std::min(first_bad, n);
+    for (long n = 0; n < n_nodes; ++n)
+      if (!m.x[n].allFinite()) first_bad = std::min(first_bad, n);
+  }
   if (first_bad < n_nodes) {
     const long n = first_bad;
     int elem = -1;

@@ -139,8 +139,7 @@ class Solver {
   std::string dt_kind_;
   std::vector<typename Model_::V> body_force_prev_;
   std::vector<typename Model_::W> body_torque_prev_;
-  std::vector<typename Model_::V> v_scratch_;  ///< v^{n-1/2} during a step (allocated once)
-  std::vector<typename Model_::W> w_scratch_;
+  std::vector<typename Model_::V> v_prescribed_;  ///< prescribed velocity of the driven dofs, per node (allocated once)
   std::vector<typename Model_::V> damp_prev_, body_damp_prev_;  ///< relaxation damping force at t^{n-1}
   std::vector<typename Model_::W> damp_rot_prev_, body_damp_rot_prev_;
   std::vector<unsigned> driven_;  ///< dofs with a prescribed velocity, per node
