@@ -1,10 +1,13 @@
 // Shell element-steps per second (issue 3 benchmark; not a timed test). An elastic-plastic (J2) square plate
-// of n x n Belytschko-Tsay shells with 5 integration points, stretched by outward interface forces until it
-// yields, stepped at its stable step; 1 and 2 OpenMP threads. Prints a table; the time of the whole step
-// (element kernels, gather, nodal update, energies) counts.
+// of n x n Belytschko-Tsay shells with 5 integration points, simply supported, under a body load five times
+// its yield-line collapse load, stepped at its stable step; 1 and 2 OpenMP threads. Prints a table; the time of
+// the whole step (element kernels, gather, nodal update, energies) counts. "per cpu-second" divides by the
+// process CPU time instead of the wall time (on a shared machine it leaves out the time other jobs had the core).
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,7 +21,15 @@ using namespace wavestrike::fe;
 
 static bool print_energies = false;
 
-static double run(int n, int threads, long long element_steps, long long& steps, double& plastic) {
+/// CPU time of the process, all threads [s]: on a shared machine, time spent descheduled does not count
+/// (OpenMP threads spinning at a barrier do).
+static double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+static double run(int n, int threads, long long element_steps, long long& steps, double& plastic, double& cpu) {
   omp_set_num_threads(threads);
   // simply supported square plate (edges: z fixed) under a body load five times its yield-line collapse load
   // (24 M0 / L^2, M0 = sigma_y t^2 / 4): it yields in bending within a few hundred steps
@@ -39,9 +50,11 @@ static double run(int n, int threads, long long element_steps, long long& steps,
   steps = std::max<long long>(20, element_steps / elem);  // ~element_steps per run (min 20 steps)
   (void)dt;
   for (int k = 0; k < 5; ++k) s.step_ticks(s.stable_step_ticks());  // warm-up
+  const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   for (long long k = 0; k < steps; ++k) s.step_ticks(s.stable_step_ticks());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  cpu = cpu_seconds() - c0;
   plastic = s.energies().plastic;
   if (print_energies) {
     const auto& en = s.energies();
@@ -63,13 +76,15 @@ int main(int argc, char** argv) {
                "change leaves the results bitwise the same)");
   CLI11_PARSE(app, argc, argv);
   std::printf("# Belytschko-Tsay shells, J2 (linear hardening), 5 integration points; element-steps per second\n");
-  std::printf("%10s %8s %8s %16s %16s %12s\n", "elements", "threads", "steps", "elem-steps/s", "per thread", "plastic_J");
+  std::printf("%10s %8s %8s %16s %16s %12s %16s\n", "elements", "threads", "steps", "elem-steps/s", "per thread",
+              "plastic_J", "per cpu-second");
   for (int n : sides) {
     for (int threads : thread_counts) {
       long long steps;
-      double plastic;
-      const double rate = run(n, threads, static_cast<long long>(element_steps), steps, plastic);
-      std::printf("%10d %8d %8lld %16.3e %16.3e %12.3e\n", n * n, threads, steps, rate, rate / threads, plastic);
+      double plastic, cpu;
+      const double rate = run(n, threads, static_cast<long long>(element_steps), steps, plastic, cpu);
+      std::printf("%10d %8d %8lld %16.3e %16.3e %12.3e %16.3e\n", n * n, threads, steps, rate, rate / threads, plastic,
+                  static_cast<double>(n) * n * steps / cpu);
       std::fflush(stdout);
     }
   }
