@@ -346,6 +346,9 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
       if (p.dofs >> k & 1u) v_prescribed_[p.node][k] = scale * p.velocity[k];
   }
   const long n_nodes = static_cast<long>(m.nodes());
+  // Undamped, and the damping forces of the last step were zero: every damping term is exactly 0, so the pass
+  // leaves damp_prev_ / damp_rot_prev_ alone (two arrays fewer to stream through).
+  const bool damped = !(c == 0 && nodal_damping_zero_);
   const auto node_sums = chunked_sum<6>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 6>& acc)
                                                                      __attribute__((always_inline)) {
     Real& w_ext = acc[0];
@@ -375,8 +378,10 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     }
     // dissipated by the relaxation damping force c m v_bar, booked like the external work (trapezoidal over
     // x^n - x^{n-1}), which is what the central difference's energy identity asks for
-    w_damp += 0.5 * (damp_prev_[n] + damp).dot(dt_prev_ * v_old);
-    damp_prev_[n] = damp;
+    if (damped) {
+      w_damp += 0.5 * (damp_prev_[n] + damp).dot(dt_prev_ * v_old);
+      damp_prev_[n] = damp;
+    }
     m.reaction[n] = reaction;
     const V f_work = m.f_ext[n] + reaction;
     // external work, trapezoidal over x^n - x^{n-1} = dt^{n-1/2} v^{n-1/2}
@@ -404,8 +409,10 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
         else
           damp_r[k] = c * m.rot_inertia[n] * w_bar[k];
       }
-      w_damp += 0.5 * (damp_rot_prev_[n] + damp_r).dot(dt_prev_ * w_old);
-      damp_rot_prev_[n] = damp_r;
+      if (damped) {
+        w_damp += 0.5 * (damp_rot_prev_[n] + damp_r).dot(dt_prev_ * w_old);
+        damp_rot_prev_[n] = damp_r;
+      }
       const W m_work = m.m_ext[n] + mr;
       w_ext += 0.5 * (m.m_work_prev[n] + m_work).dot(dt_prev_ * w_old);
       m.m_work_prev[n] = m_work;
@@ -420,6 +427,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   ke_new = node_sums[3];
   ke_cross = node_sums[4];
   const bool non_finite_node = node_sums[5] > 0;
+  nodal_damping_zero_ = c == 0;  // (damp_prev_ now holds the zeros of this step, or kept those of the last)
 
   // ---- rigid bodies ----
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {

@@ -142,6 +142,7 @@ class Solver {
   std::vector<typename Model_::V> v_prescribed_;  ///< prescribed velocity of the driven dofs, per node (allocated once)
   std::vector<typename Model_::V> damp_prev_, body_damp_prev_;  ///< relaxation damping force at t^{n-1}
   std::vector<typename Model_::W> damp_rot_prev_, body_damp_rot_prev_;
+  bool nodal_damping_zero_ = true;  ///< damp_prev_ and damp_rot_prev_ are all zero (the last step was undamped)
   std::vector<unsigned> driven_;  ///< dofs with a prescribed velocity, per node
   std::vector<std::array<Real, 8>> sum_scratch_;  ///< per-chunk partial sums of the energy bookkeeping
   Real damping_acc_ = 0, damper_baseline_ = 0;
