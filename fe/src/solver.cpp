@@ -742,8 +742,7 @@ void Solver<D>::write_restart(const std::string& path) const {
     o.push_back(m.shells.hourglass_energy[e]);
     for (double q : m.shells.hourglass_force[e]) o.push_back(q);
   }
-  d.reals["shell_stress"] = m.shells.stress;
-  d.reals["shell_eps_bar"] = m.shells.eps_bar;
+  m.shells.padded_state(d.reals["shell_stress"], d.reals["shell_eps_bar"]);
   d.reals["body"] = {};
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     const auto& b = m.bodies[bi];
@@ -840,8 +839,11 @@ void Solver<D>::read_restart(const std::string& path) {
     m.shells.hourglass_energy[e] = sh[8 * e + 2];
     for (int j = 0; j < 5; ++j) m.shells.hourglass_force[e][j] = sh[8 * e + 3 + j];
   }
-  m.shells.stress = d.real_array("shell_stress");
-  m.shells.eps_bar = d.real_array("shell_eps_bar");
+  try {
+    m.shells.set_padded_state(d.real_array("shell_stress"), d.real_array("shell_eps_bar"));
+  } catch (const std::runtime_error& e) {
+    fail(e.what());
+  }
   const auto& bo = d.real_array("body");
   i = 0;
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace wavestrike::fe {
 
@@ -56,8 +57,9 @@ void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip
   hourglass_ratio.push_back(hourglass);
   const J2Material& mat = materials.at(static_cast<std::size_t>(material_id));
   wave_speed.push_back(std::sqrt(mat.youngs_modulus / (rho * (1 - mat.poisson_ratio * mat.poisson_ratio))));
-  stress.insert(stress.end(), kMaxThickness * kStress, 0.0);
-  eps_bar.insert(eps_bar.end(), kMaxThickness, 0.0);
+  point_start.push_back(eps_bar.size());
+  stress.insert(stress.end(), static_cast<std::size_t>(nip) * kStress, 0.0);
+  eps_bar.insert(eps_bar.end(), static_cast<std::size_t>(nip), 0.0);
   hourglass_force.push_back({});
   strain_energy.push_back(0);
   plastic_work.push_back(0);
@@ -68,6 +70,28 @@ void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip
   max_von_mises.push_back(0);
   area.push_back(0);
   status.push_back(0);
+}
+
+void ShellSet::padded_state(std::vector<Real>& stress_out, std::vector<Real>& eps_bar_out) const {
+  stress_out.assign(size() * kMaxThickness * kStress, 0.0);
+  eps_bar_out.assign(size() * kMaxThickness, 0.0);
+  for (std::size_t e = 0; e < size(); ++e)
+    for (int k = 0; k < points[e]; ++k) {
+      for (int j = 0; j < kStress; ++j)
+        stress_out[(e * kMaxThickness + k) * kStress + j] = stress[(point_start[e] + k) * kStress + j];
+      eps_bar_out[e * kMaxThickness + k] = eps_bar[point_start[e] + k];
+    }
+}
+
+void ShellSet::set_padded_state(const std::vector<Real>& stress_in, const std::vector<Real>& eps_bar_in) {
+  if (stress_in.size() != size() * kMaxThickness * kStress || eps_bar_in.size() != size() * kMaxThickness)
+    throw std::runtime_error("shell point state has the wrong size");
+  for (std::size_t e = 0; e < size(); ++e)
+    for (int k = 0; k < points[e]; ++k) {
+      for (int j = 0; j < kStress; ++j)
+        stress[(point_start[e] + k) * kStress + j] = stress_in[(e * kMaxThickness + k) * kStress + j];
+      eps_bar[point_start[e] + k] = eps_bar_in[e * kMaxThickness + k];
+    }
 }
 
 void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& v,
@@ -140,8 +164,8 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     Real energy = 0, plastic = 0, max_ep = 0, max_vm2 = 0;  // max_vm2: the largest squared von Mises stress
     for (int k = 0; k < points[e]; ++k) {
       const Real z = 0.5 * t * zq[k], w = 0.5 * t * wq[k];  // [m]
-      Real* s = &stress[(static_cast<std::size_t>(e) * kMaxThickness + k) * kStress];
-      Real& ep = eps_bar[static_cast<std::size_t>(e) * kMaxThickness + k];
+      Real* s = &stress[(point_start[e] + k) * kStress];
+      Real& ep = eps_bar[point_start[e] + k];
       const Real de[3] = {(dxx + z * kxx) * dt, (dyy + z * kyy) * dt, (dxy + z * kxy) * dt};
       const Real old[5] = {s[0], s[1], s[2], s[3], s[4]};
       const Real ep_old = ep;

@@ -65,6 +65,36 @@ TEST(Solver, RestartRoundTrip) {
   EXPECT_EQ(a.energies().external_work, b.energies().external_work);
 }
 
+// Shells: the packed per-point state (stress, eps_bar) goes through the padded restart layout and back; a
+// plate with 3 points through the thickness, yielding before the restart. (The states are compared right
+// after the read: read_restart takes the stable step from the reading solver's element steps, so the steps
+// after a shell restart are not those of the uninterrupted run.)
+TEST(Solver, ShellRestartRoundTrip) {
+  const std::string text =
+      "case: shell_restart\ndimension: 3\ntime: {end: 1.0, output_interval: 1.0}\ngravity: [0, 0, -2000.0]\n"
+      "materials:\n  mild: {type: j2, density: 7850.0, youngs_modulus: 2.1e11, poisson_ratio: 0.3, yield_stress: 2.5e8,"
+      " hardening_modulus: 1.0e9}\nparts:\n  - {name: plate, type: shell, material: mild, thickness: 0.002,"
+      " integration_points: 3,\n     plate: {corner: [0, 0, 0], edge1: [1, 0, 0], edge2: [0, 1, 0], elements: [8, 8]}}\n"
+      "boundary:\n  - {box: {min: [0, 0, 0], max: [0, 1, 0]}, fix: [x, y, z]}\n"
+      "  - {box: {min: [1, 0, 0], max: [1, 1, 0]}, fix: [z]}\n"
+      "  - {box: {min: [0, 0, 0], max: [1, 0, 0]}, fix: [y, z]}\n"
+      "  - {box: {min: [0, 1, 0], max: [1, 1, 0]}, fix: [z]}\n";
+  const auto spec = load_case_string(text, "shell_restart.yaml");
+  Solver<3> a(spec), b(spec);
+  for (int k = 0; k < 300; ++k) a.step_ticks(a.stable_step_ticks());
+  ASSERT_GT(a.energies().plastic, 0.0);  // the state to restore includes plastic strain
+  const std::string path = ::testing::TempDir() + "/fe_shell_restart_test.h5";
+  a.write_restart(path);
+  b.read_restart(path);
+  EXPECT_EQ(a.time_ticks(), b.time_ticks());
+  for (std::size_t i = 0; i < a.model().nodes(); ++i)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(a.model().x[i][k], b.model().x[i][k]) << "node " << i;  // bitwise
+  EXPECT_EQ(a.energies().plastic, b.energies().plastic);
+  EXPECT_EQ(a.model().shells.stress, b.model().shells.stress);
+  EXPECT_EQ(a.model().shells.eps_bar, b.model().shells.eps_bar);
+  EXPECT_EQ(a.model().shells.stress.size(), a.model().shells.size() * 3 * 5);  // packed: 3 points, 5 stresses
+}
+
 TEST(Solver, SubStepAboveCriticalIsRefused) {
   auto spec = load_case_string(kOscillator, "osc.yaml");
   Solver<2> s(spec);

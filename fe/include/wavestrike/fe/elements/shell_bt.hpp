@@ -27,7 +27,10 @@ struct ShellSet {
   std::vector<Real> thickness, density, hourglass_ratio;
   std::vector<Real> wave_speed;  ///< plate wave speed sqrt(E / (rho (1 - nu^2))) [m/s], from the material at add()
   // state
-  std::vector<Real> stress, eps_bar;        ///< n * kMaxThickness * kStress, n * kMaxThickness
+  /// Per through-thickness point, packed: element e's points are [point_start[e], point_start[e] + points[e])
+  /// (stress: kStress values per point). Restart files keep the padded layout (kMaxThickness points).
+  std::vector<Real> stress, eps_bar;
+  std::vector<std::size_t> point_start;
   std::vector<std::array<Real, 5>> hourglass_force;  ///< generalised hourglass forces (local)
   std::vector<Real> strain_energy, plastic_work, hourglass_energy;
   // results of the last compute()
@@ -44,6 +47,10 @@ struct ShellSet {
     // scaled so that the rotational modes do not set the step (LS-DYNA scales likewise)
     return node_mass * (t * t + area0) / 12.0;
   }
+  /// The point state in the padded restart layout (n * kMaxThickness [* kStress], unused points zero) and back;
+  /// set_padded throws std::runtime_error on a size mismatch.
+  void padded_state(std::vector<Real>& stress_out, std::vector<Real>& eps_bar_out) const;
+  void set_padded_state(const std::vector<Real>& stress_in, const std::vector<Real>& eps_bar_in);
   /// Internal forces at x^n from the velocities v^{n-1/2}, omega^{n-1/2} over the last step dt.
   void compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& v,
                const std::vector<Eigen::Matrix<Real, 3, 1>>& omega, Real dt);
