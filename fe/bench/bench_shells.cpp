@@ -1,20 +1,35 @@
 // Shell element-steps per second (issue 3 benchmark; not a timed test). An elastic-plastic (J2) square plate
-// of n x n Belytschko-Tsay shells with 5 integration points, stretched by outward interface forces until it
-// yields, stepped at its stable step; 1 and 2 OpenMP threads. Prints a table; the time of the whole step
-// (element kernels, gather, nodal update, energies) counts.
+// of n x n Belytschko-Tsay shells with 5 integration points, simply supported, under a body load five times
+// its yield-line collapse load, stepped at its stable step; 1 and 2 OpenMP threads. Prints a table; the time of
+// the whole step (element kernels, gather, nodal update, energies) counts. "per cpu-second" divides by the
+// process CPU time instead of the wall time (on a shared machine it leaves out the time other jobs had the core).
 #include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "wavestrike/fe/case_spec.hpp"
 #include "wavestrike/fe/solver.hpp"
 
 using namespace wavestrike::fe;
 
-static double run(int n, int threads, long long& steps, double& plastic) {
+static bool print_energies = false;
+
+/// CPU time of the process, all threads [s]: on a shared machine, time spent descheduled does not count
+/// (OpenMP threads spinning at a barrier do).
+static double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+static double run(int n, int threads, long long element_steps, long long& steps, double& plastic, double& cpu) {
   omp_set_num_threads(threads);
   // simply supported square plate (edges: z fixed) under a body load five times its yield-line collapse load
   // (24 M0 / L^2, M0 = sigma_y t^2 / 4): it yields in bending within a few hundred steps
@@ -32,25 +47,44 @@ static double run(int n, int threads, long long& steps, double& plastic) {
   Solver<3> s(spec);
   const double dt = s.stable_time_step();
   const long long elem = static_cast<long long>(s.model().elements());
-  steps = std::max<long long>(20, 1e7 / elem);  // ~1e7 element-steps per run (min 20 steps)
+  steps = std::max<long long>(20, element_steps / elem);  // ~element_steps per run (min 20 steps)
   (void)dt;
   for (int k = 0; k < 5; ++k) s.step_ticks(s.stable_step_ticks());  // warm-up
+  const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   for (long long k = 0; k < steps; ++k) s.step_ticks(s.stable_step_ticks());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  cpu = cpu_seconds() - c0;
   plastic = s.energies().plastic;
+  if (print_energies) {
+    const auto& en = s.energies();
+    std::printf("# %d shells, %d threads: plastic %.17g internal %.17g kinetic %.17g hourglass %.17g external %.17g\n",
+                n * n, threads, en.plastic, en.internal, en.kinetic, en.hourglass, en.external_work);
+  }
   return elem * steps / wall;
 }
 
-int main() {
+int main(int argc, char** argv) {
+  CLI::App app{"wavestrike-fe-bench: element-steps per second of the explicit FE step on a J2 shell plate"};
+  std::vector<int> sides{32, 100, 316}, thread_counts{1, 2};
+  double element_steps = 1e7;
+  app.add_option("--sides", sides, "plates of n x n shells (default 32 100 316)")->check(CLI::Range(2, 4000));
+  app.add_option("--threads", thread_counts, "OpenMP thread counts (default 1 2)")->check(CLI::Range(1, 256));
+  app.add_option("--element-steps", element_steps, "timed element-steps per run (default 1e7; min 20 steps)")
+      ->check(CLI::Range(1e3, 1e12));
+  app.add_flag("--energies", print_energies, "print the energies at the end of each run to 17 digits (to check that a "
+               "change leaves the results bitwise the same)");
+  CLI11_PARSE(app, argc, argv);
   std::printf("# Belytschko-Tsay shells, J2 (linear hardening), 5 integration points; element-steps per second\n");
-  std::printf("%10s %8s %8s %16s %16s %12s\n", "elements", "threads", "steps", "elem-steps/s", "per thread", "plastic_J");
-  for (int n : {32, 100, 316}) {
-    for (int threads : {1, 2}) {
+  std::printf("%10s %8s %8s %16s %16s %12s %16s\n", "elements", "threads", "steps", "elem-steps/s", "per thread",
+              "plastic_J", "per cpu-second");
+  for (int n : sides) {
+    for (int threads : thread_counts) {
       long long steps;
-      double plastic;
-      const double rate = run(n, threads, steps, plastic);
-      std::printf("%10d %8d %8lld %16.3e %16.3e %12.3e\n", n * n, threads, steps, rate, rate / threads, plastic);
+      double plastic, cpu;
+      const double rate = run(n, threads, static_cast<long long>(element_steps), steps, plastic, cpu);
+      std::printf("%10d %8d %8lld %16.3e %16.3e %12.3e %16.3e\n", n * n, threads, steps, rate, rate / threads, plastic,
+                  static_cast<double>(n) * n * steps / cpu);
       std::fflush(stdout);
     }
   }

@@ -30,20 +30,43 @@ template <int D>
 Real cross2(const Vec<D>& a, const Vec<D>& b) {
   return a[0] * b[1] - a[1] * b[0];
 }
+
+/// Sums over [0, n) that do not depend on the number of threads: body(i, acc) adds item i into the K
+/// accumulators of its chunk; the chunks are kSumChunk items (a constant, not the thread count) summed in
+/// item order, then the chunk sums are added in chunk order. One chunk (n <= kSumChunk) is the plain serial
+/// sum. `scratch` must hold at least chunks(n) entries (allocated once, not per step).
+constexpr long kSumChunk = 1024;
+constexpr long sum_chunks(long n) { return (n + kSumChunk - 1) / kSumChunk; }
+template <int K, class Body>
+std::array<Real, K> chunked_sum(long n, std::vector<std::array<Real, 8>>& scratch, Body&& body) {
+  static_assert(K <= 8);
+  const long chunks = sum_chunks(n);
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (long c = 0; c < chunks; ++c) {
+    std::array<Real, K> acc{};
+    const long end = std::min(n, (c + 1) * kSumChunk);
+    for (long i = c * kSumChunk; i < end; ++i) body(i, acc);
+    for (int k = 0; k < K; ++k) scratch[c][k] = acc[k];
+  }
+  std::array<Real, K> total{};
+  for (long c = 0; c < chunks; ++c)
+    for (int k = 0; k < K; ++k) total[k] += scratch[c][k];
+  return total;
+}
 }  // namespace
 
 template <int D>
 Solver<D>::Solver(const CaseSpec& spec) : spec_(spec), model_(build_model<D>(spec)) {
   body_force_prev_.assign(model_.bodies.size(), Model_::V::Zero());
   body_torque_prev_.assign(model_.bodies.size(), Model_::W::Zero());
-  v_scratch_.assign(model_.nodes(), Model_::V::Zero());
-  w_scratch_.assign(model_.nodes(), Model_::W::Zero());
+  v_prescribed_.assign(model_.nodes(), Model_::V::Zero());
   driven_.assign(model_.nodes(), 0u);
   damp_prev_.assign(model_.nodes(), Model_::V::Zero());
   damp_rot_prev_.assign(model_.nodes(), Model_::W::Zero());
   body_damp_prev_.assign(model_.bodies.size(), Model_::V::Zero());
   body_damp_rot_prev_.assign(model_.bodies.size(), Model_::W::Zero());
   for (const auto& p : model_.prescribed) driven_[p.node] |= p.dofs;
+  sum_scratch_.assign(sum_chunks(static_cast<long>(std::max(model_.nodes(), model_.elements()))) + 1, {});
   update_slaved_nodes();
   compute_forces(0.0);  // element lengths, stable steps
   update_stable_step();
@@ -206,12 +229,30 @@ void Solver<D>::update_stable_step() {
       elem = static_cast<int>(e);
       kind = "beam";
     }
-  for (std::size_t e = 0; e < m.shells.size(); ++e)
-    if (m.shells.stable_dt[e] < dt) {
-      dt = m.shells.stable_dt[e];
-      elem = static_cast<int>(e);
-      kind = "shell";
+  {
+    // the smallest shell step and the first shell that has it, as the serial scan finds them: per fixed
+    // chunk in parallel, then the chunks in order with the same strict comparison
+    const long ns = static_cast<long>(m.shells.size()), chunks = sum_chunks(ns);
+#pragma omp parallel for schedule(static) if (ns > kParallelMin)
+    for (long c = 0; c < chunks; ++c) {
+      Real best = std::numeric_limits<Real>::infinity();
+      long at = -1;
+      const long end = std::min(ns, (c + 1) * kSumChunk);
+      for (long e = c * kSumChunk; e < end; ++e)
+        if (m.shells.stable_dt[e] < best) {
+          best = m.shells.stable_dt[e];
+          at = e;
+        }
+      sum_scratch_[c][0] = best;
+      sum_scratch_[c][1] = static_cast<Real>(at);
     }
+    for (long c = 0; c < chunks; ++c)
+      if (sum_scratch_[c][0] < dt) {
+        dt = sum_scratch_[c][0];
+        elem = static_cast<int>(sum_scratch_[c][1]);
+        kind = "shell";
+      }
+  }
   auto node_mass = [&](int n) { return m.body[n] >= 0 ? m.bodies[m.body[n]].mass : m.mass[n]; };
   for (std::size_t i = 0; i < m.springs.size(); ++i) {
     const auto& s = m.springs[i];
@@ -292,45 +333,42 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // damped central difference: m (v+ - v-) = dt (f - c m (v+ + v-)/2)
   const Real d_minus = 1 - 0.5 * c * dt_avg, d_plus = 1 + 0.5 * c * dt_avg;
   const double t_half = t + 0.5 * dt;
-  Real w_ext = 0, w_if = 0, w_damp = 0, ke_new = 0, ke_cross = 0;
+  Real w_ext = 0, w_if = 0, w_damp = 0, ke_new = 0, ke_cross = 0;  // set by the node pass
   const bool starting = dt_prev_ == 0;  // first step from rest or from a relaxed state
 
   // ---- deformable nodes ----
-  // The velocity update has no sums across nodes: parallel, and bitwise the same on any thread count.
-  const long n_nodes = static_cast<long>(m.nodes());
-#pragma omp parallel for schedule(static) if (n_nodes > kParallelMin)
-  for (long n = 0; n < n_nodes; ++n) {
-    if (m.body[n] >= 0) continue;
-    const V f = m.f_ext[n] - m.f_int[n];
-    const V v_old = m.v[n];
-    const unsigned fx = m.fixed[n];
-    V v_new;
-    for (int k = 0; k < D; ++k)
-      v_new[k] = (fx >> k & 1u) ? 0.0 : (d_minus * v_old[k] + dt_avg * f[k] / m.mass[n]) / d_plus;
-    m.v[n] = v_new;
-    if (m.has_rotation[n]) {
-      const W mo = m.m_ext[n] - m.m_int[n];
-      const W w_old = m.omega[n];
-      w_scratch_[n] = w_old;
-      W w_new;
-      for (int k = 0; k < R; ++k)
-        w_new[k] = (fx >> (D + k) & 1u) ? 0.0 : (d_minus * w_old[k] + dt_avg * mo[k] / m.rot_inertia[n]) / d_plus;
-      m.omega[n] = w_new;
-    }
-    v_scratch_[n] = v_old;
-  }
+  // One pass: velocity update, reactions, energy bookkeeping and drift. Per-node results only, and the sums
+  // in fixed chunks (chunked_sum), so the state and the energies are bitwise the same on any thread count.
+  // The prescribed velocities at t^{n+1/2} first (few entries, in list order: a later entry wins).
   for (const auto& p : m.prescribed) {
     const Real scale = relaxing ? 0.0 : (p.curve >= 0 ? m.curves[p.curve].at(t_half) : 1.0);
     for (int k = 0; k < D; ++k)
-      if (p.dofs >> k & 1u) m.v[p.node][k] = scale * p.velocity[k];
+      if (p.dofs >> k & 1u) v_prescribed_[p.node][k] = scale * p.velocity[k];
   }
-  for (std::size_t n = 0; n < m.nodes(); ++n) {
-    if (m.body[n] >= 0) continue;
-    const V v_old = v_scratch_[n], v_new = m.v[n];
+  const long n_nodes = static_cast<long>(m.nodes());
+  // Undamped, and the damping forces of the last step were zero: every damping term is exactly 0, so the pass
+  // leaves damp_prev_ / damp_rot_prev_ alone (two arrays fewer to stream through).
+  const bool damped = !(c == 0 && nodal_damping_zero_);
+  const auto node_sums = chunked_sum<6>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 6>& acc)
+                                                                     __attribute__((always_inline)) {
+    Real& w_ext = acc[0];
+    Real& w_if = acc[1];
+    Real& w_damp = acc[2];
+    Real& ke_new = acc[3];
+    Real& ke_cross = acc[4];
+    if (m.body[n] >= 0) return;
     const V f = m.f_ext[n] - m.f_int[n];
+    const V v_old = m.v[n];
+    const unsigned fx = m.fixed[n], driven = driven_[n];
+    V v_new;
+    for (int k = 0; k < D; ++k)
+      v_new[k] = (driven >> k & 1u) ? v_prescribed_[n][k]
+                 : (fx >> k & 1u)   ? 0.0
+                                    : (d_minus * v_old[k] + dt_avg * f[k] / m.mass[n]) / d_plus;
+    m.v[n] = v_new;
     const V v_bar = 0.5 * (v_old + v_new);
     // reaction of the constrained (fixed or prescribed) dofs: what the support adds so that m dv/dt = f + R
-    const unsigned constrained = m.fixed[n] | driven_[n];
+    const unsigned constrained = fx | driven;
     V reaction = V::Zero(), damp = V::Zero();
     for (int k = 0; k < D; ++k) {
       if (constrained >> k & 1u)
@@ -340,8 +378,10 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     }
     // dissipated by the relaxation damping force c m v_bar, booked like the external work (trapezoidal over
     // x^n - x^{n-1}), which is what the central difference's energy identity asks for
-    w_damp += 0.5 * (damp_prev_[n] + damp).dot(dt_prev_ * v_old);
-    damp_prev_[n] = damp;
+    if (damped) {
+      w_damp += 0.5 * (damp_prev_[n] + damp).dot(dt_prev_ * v_old);
+      damp_prev_[n] = damp;
+    }
     m.reaction[n] = reaction;
     const V f_work = m.f_ext[n] + reaction;
     // external work, trapezoidal over x^n - x^{n-1} = dt^{n-1/2} v^{n-1/2}
@@ -351,26 +391,43 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     ke_new += 0.5 * m.mass[n] * v_new.squaredNorm();
     // at a start the leapfrog's v^{-1/2} is v0 - a dt/2 = 2 v0 - v^{1/2} (see the baseline note below)
     ke_cross += 0.5 * m.mass[n] * v_new.dot(starting ? V(2 * v_old - v_new) : v_old);
+    // drift: x^{n+1} = x^n + dt v^{n+1/2}
+    m.x[n] += dt * v_new;
+    if (!m.x[n].allFinite()) acc[5] += 1;
     if (m.has_rotation[n]) {
-      const W w_new = m.omega[n], w_old = w_scratch_[n];
       const W mo = m.m_ext[n] - m.m_int[n];
+      const W w_old = m.omega[n];
+      W w_new;
+      for (int k = 0; k < R; ++k)
+        w_new[k] = (fx >> (D + k) & 1u) ? 0.0 : (d_minus * w_old[k] + dt_avg * mo[k] / m.rot_inertia[n]) / d_plus;
+      m.omega[n] = w_new;
       const W w_bar = 0.5 * (w_old + w_new);
       W mr = W::Zero(), damp_r = W::Zero();
       for (int k = 0; k < R; ++k) {
-        if (m.fixed[n] >> (D + k) & 1u)
+        if (fx >> (D + k) & 1u)
           mr[k] = m.rot_inertia[n] * (w_new[k] - w_old[k]) / dt_avg - mo[k];
         else
           damp_r[k] = c * m.rot_inertia[n] * w_bar[k];
       }
-      w_damp += 0.5 * (damp_rot_prev_[n] + damp_r).dot(dt_prev_ * w_old);
-      damp_rot_prev_[n] = damp_r;
+      if (damped) {
+        w_damp += 0.5 * (damp_rot_prev_[n] + damp_r).dot(dt_prev_ * w_old);
+        damp_rot_prev_[n] = damp_r;
+      }
       const W m_work = m.m_ext[n] + mr;
       w_ext += 0.5 * (m.m_work_prev[n] + m_work).dot(dt_prev_ * w_old);
       m.m_work_prev[n] = m_work;
       ke_new += 0.5 * m.rot_inertia[n] * w_new.squaredNorm();
       ke_cross += 0.5 * m.rot_inertia[n] * w_new.dot(starting ? W(2 * w_old - w_new) : w_old);
+      m.rot[n] += dt * w_new;
     }
-  }
+  });
+  w_ext = node_sums[0];
+  w_if = node_sums[1];
+  w_damp = node_sums[2];
+  ke_new = node_sums[3];
+  ke_cross = node_sums[4];
+  const bool non_finite_node = node_sums[5] > 0;
+  nodal_damping_zero_ = c == 0;  // (damp_prev_ now holds the zeros of this step, or kept those of the last)
 
   // ---- rigid bodies ----
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
@@ -446,10 +503,16 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // ---- energies at t^n ----
   Real internal = 0, plastic = 0, damper = 0, hourglass = 0;
   for (std::size_t i = 0; i < m.trusses.size(); ++i) internal += m.trusses.strain_energy[i];
-  for (std::size_t i = 0; i < m.shells.size(); ++i) {
-    internal += m.shells.strain_energy[i];
-    plastic += m.shells.plastic_work[i];
-    hourglass += m.shells.hourglass_energy[i];
+  {
+    const auto sh = chunked_sum<3>(static_cast<long>(m.shells.size()), sum_scratch_,
+                                   [&](long i, std::array<Real, 3>& acc) {
+                                     acc[0] += m.shells.strain_energy[i];
+                                     acc[1] += m.shells.plastic_work[i];
+                                     acc[2] += m.shells.hourglass_energy[i];
+                                   });
+    internal += sh[0];
+    plastic += sh[1];
+    hourglass += sh[2];
   }
   for (std::size_t i = 0; i < m.beams.size(); ++i) {
     internal += m.beams.strain_energy[i];
@@ -477,23 +540,25 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   ke_half_ = ke_new;
 
   // ---- drift ----
-  for (std::size_t n = 0; n < m.nodes(); ++n) {
-    if (m.body[n] >= 0) continue;
-    m.x[n] += dt * m.v[n];
-    if (m.has_rotation[n]) m.rot[n] += dt * m.omega[n];
-  }
+  // (deformable nodes moved in the pass above)
   for (auto& b : m.bodies) {
     b.x_cg += dt * b.v_cg;
     b.drift_rotation(dt);
   }
   update_slaved_nodes();
-  for (std::size_t n = 0; n < m.nodes(); ++n)
-    if (!m.x[n].allFinite()) {
-      int elem = -1;
-      if (m.adjacency_start[n + 1] > m.adjacency_start[n]) elem = m.adjacency[m.adjacency_start[n]] >> 4;
-      throw SolverFailure("node", static_cast<long long>(n), t,
-                          "non-finite position (first attached element " + std::to_string(elem) + ")");
-    }
+  long first_bad = n_nodes;  // the first non-finite node (a min reduction: the same node on any thread count)
+  if (non_finite_node || !m.bodies.empty()) {
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (n_nodes > kParallelMin)
+    for (long n = 0; n < n_nodes; ++n)
+      if (!m.x[n].allFinite()) first_bad = std::min(first_bad, n);
+  }
+  if (first_bad < n_nodes) {
+    const long n = first_bad;
+    int elem = -1;
+    if (m.adjacency_start[n + 1] > m.adjacency_start[n]) elem = m.adjacency[m.adjacency_start[n]] >> 4;
+    throw SolverFailure("node", static_cast<long long>(n), t,
+                        "non-finite position (first attached element " + std::to_string(elem) + ")");
+  }
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi)
     if (!m.bodies[bi].x_cg.allFinite() || !m.bodies[bi].angular_momentum.allFinite())
       throw SolverFailure("body", static_cast<long long>(bi), t, "non-finite rigid-body state");
@@ -677,8 +742,7 @@ void Solver<D>::write_restart(const std::string& path) const {
     o.push_back(m.shells.hourglass_energy[e]);
     for (double q : m.shells.hourglass_force[e]) o.push_back(q);
   }
-  d.reals["shell_stress"] = m.shells.stress;
-  d.reals["shell_eps_bar"] = m.shells.eps_bar;
+  m.shells.padded_state(d.reals["shell_stress"], d.reals["shell_eps_bar"]);
   d.reals["body"] = {};
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     const auto& b = m.bodies[bi];
@@ -775,8 +839,11 @@ void Solver<D>::read_restart(const std::string& path) {
     m.shells.hourglass_energy[e] = sh[8 * e + 2];
     for (int j = 0; j < 5; ++j) m.shells.hourglass_force[e][j] = sh[8 * e + 3 + j];
   }
-  m.shells.stress = d.real_array("shell_stress");
-  m.shells.eps_bar = d.real_array("shell_eps_bar");
+  try {
+    m.shells.set_padded_state(d.real_array("shell_stress"), d.real_array("shell_eps_bar"));
+  } catch (const std::runtime_error& e) {
+    fail(e.what());
+  }
   const auto& bo = d.real_array("body");
   i = 0;
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace wavestrike::fe {
 
@@ -54,8 +55,11 @@ void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip
   thickness.push_back(t);
   density.push_back(rho);
   hourglass_ratio.push_back(hourglass);
-  stress.insert(stress.end(), kMaxThickness * kStress, 0.0);
-  eps_bar.insert(eps_bar.end(), kMaxThickness, 0.0);
+  const J2Material& mat = materials.at(static_cast<std::size_t>(material_id));
+  wave_speed.push_back(std::sqrt(mat.youngs_modulus / (rho * (1 - mat.poisson_ratio * mat.poisson_ratio))));
+  point_start.push_back(eps_bar.size());
+  stress.insert(stress.end(), static_cast<std::size_t>(nip) * kStress, 0.0);
+  eps_bar.insert(eps_bar.end(), static_cast<std::size_t>(nip), 0.0);
   hourglass_force.push_back({});
   strain_energy.push_back(0);
   plastic_work.push_back(0);
@@ -66,6 +70,28 @@ void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip
   max_von_mises.push_back(0);
   area.push_back(0);
   status.push_back(0);
+}
+
+void ShellSet::padded_state(std::vector<Real>& stress_out, std::vector<Real>& eps_bar_out) const {
+  stress_out.assign(size() * kMaxThickness * kStress, 0.0);
+  eps_bar_out.assign(size() * kMaxThickness, 0.0);
+  for (std::size_t e = 0; e < size(); ++e)
+    for (int k = 0; k < points[e]; ++k) {
+      for (int j = 0; j < kStress; ++j)
+        stress_out[(e * kMaxThickness + k) * kStress + j] = stress[(point_start[e] + k) * kStress + j];
+      eps_bar_out[e * kMaxThickness + k] = eps_bar[point_start[e] + k];
+    }
+}
+
+void ShellSet::set_padded_state(const std::vector<Real>& stress_in, const std::vector<Real>& eps_bar_in) {
+  if (stress_in.size() != size() * kMaxThickness * kStress || eps_bar_in.size() != size() * kMaxThickness)
+    throw std::runtime_error("shell point state has the wrong size");
+  for (std::size_t e = 0; e < size(); ++e)
+    for (int k = 0; k < points[e]; ++k) {
+      for (int j = 0; j < kStress; ++j)
+        stress[(point_start[e] + k) * kStress + j] = stress_in[(e * kMaxThickness + k) * kStress + j];
+      eps_bar[point_start[e] + k] = eps_bar_in[e * kMaxThickness + k];
+    }
 }
 
 void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& v,
@@ -135,11 +161,11 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     const Real* zq = gauss_table().z[points[e]];
     const Real* wq = gauss_table().w[points[e]];
     Real nxx = 0, nyy = 0, nxy = 0, mxx = 0, myy = 0, mxy = 0, qx = 0, qy = 0;
-    Real energy = 0, plastic = 0, max_ep = 0, max_vm = 0;
+    Real energy = 0, plastic = 0, max_ep = 0, max_vm2 = 0;  // max_vm2: the largest squared von Mises stress
     for (int k = 0; k < points[e]; ++k) {
       const Real z = 0.5 * t * zq[k], w = 0.5 * t * wq[k];  // [m]
-      Real* s = &stress[(static_cast<std::size_t>(e) * kMaxThickness + k) * kStress];
-      Real& ep = eps_bar[static_cast<std::size_t>(e) * kMaxThickness + k];
+      Real* s = &stress[(point_start[e] + k) * kStress];
+      Real& ep = eps_bar[point_start[e] + k];
       const Real de[3] = {(dxx + z * kxx) * dt, (dyy + z * kyy) * dt, (dxy + z * kxy) * dt};
       const Real old[5] = {s[0], s[1], s[2], s[3], s[4]};
       const Real ep_old = ep;
@@ -149,10 +175,11 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
       // internal energy, trapezoidal in strain, per unit area
       energy += w * (0.5 * (old[0] + s[0]) * de[0] + 0.5 * (old[1] + s[1]) * de[1] + 0.5 * (old[2] + s[2]) * de[2] +
                      0.5 * (old[3] + s[3]) * gxz * dt + 0.5 * (old[4] + s[4]) * gyz * dt);
-      if (mat.plastic)
+      // (an elastic point adds exactly 0: skipping it changes no bit)
+      if (ep != ep_old)
         plastic += w * 0.5 * (mat.hardening.flow_stress(ep_old) + mat.hardening.flow_stress(ep)) * (ep - ep_old);
       max_ep = std::max(max_ep, ep);
-      max_vm = std::max(max_vm, std::sqrt(s[0] * s[0] + s[1] * s[1] - s[0] * s[1] + 3 * s[2] * s[2]));
+      max_vm2 = std::max(max_vm2, s[0] * s[0] + s[1] * s[1] - s[0] * s[1] + 3 * s[2] * s[2]);
       nxx += w * s[0];
       nyy += w * s[1];
       nxy += w * s[2];
@@ -165,7 +192,7 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     strain_energy[e] += a * energy;
     plastic_work[e] += a * plastic;
     max_eps_bar[e] = max_ep;
-    max_von_mises[e] = max_vm;
+    max_von_mises[e] = std::sqrt(max_vm2);  // sqrt is monotonic: the same as the largest square root
     // nodal internal forces and moments = d(power)/d(velocity), local frame
     Real f[4][5];
     for (int i = 0; i < 4; ++i) {
@@ -217,13 +244,14 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
       }
     }
     // stable step (LS-DYNA): characteristic length = area / longest side, plate wave speed
-    Real lmax = 0;
+    Real l2max = 0;
     for (int i = 0; i < 4; ++i) {
       const int j = (i + 1) % 4;
-      lmax = std::max(lmax, std::hypot(xh[j] - xh[i], yh[j] - yh[i]));
+      const Real dx = xh[j] - xh[i], dy = yh[j] - yh[i];
+      l2max = std::max(l2max, dx * dx + dy * dy);  // no std::hypot: no over/underflow at element sizes
     }
-    const Real c = std::sqrt(ym / (density[e] * (1 - mat.poisson_ratio * mat.poisson_ratio)));
-    stable_dt[e] = a / lmax / c;
+    const Real lmax = std::sqrt(l2max);
+    stable_dt[e] = a / lmax / wave_speed[e];
   }
 }
 
