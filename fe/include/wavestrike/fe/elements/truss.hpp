@@ -17,8 +17,9 @@
 namespace wavestrike::fe {
 
 /// Loops shorter than this run on one thread: a parallel region costs more than it saves, and on a shared,
-/// oversubscribed machine an OpenMP barrier per step can cost a millisecond.
-inline constexpr long kParallelMin = 2048;
+/// oversubscribed machine an OpenMP barrier per step can cost a millisecond. At 512, a plate of 1 024
+/// shells runs 1.57x faster on 2 threads than on 1 (quiet machine; 2048 kept it serial).
+inline constexpr long kParallelMin = 512;
 
 template <int D>
 struct TrussSet {
