@@ -23,9 +23,14 @@ geometry:
 relaxation:
   damping: 10              # [1/s], fluid damping during the coupled relaxation
 contact:
-  stiffness: 5.0e7
-  exponent: 4
+  # K from the contact layer (contact.gap), as for the other floats: a particle next to a flat wall is
+  # held 0.75 dp from it at the mean hydrostatic pressure on the wetted faces at 45 deg,
+  # rho g (a / sqrt 2) / 2 = 347 Pa (the gap was set once on the quarter float's flat draft against
+  # Archimedes; docs/notes/issue-4.md). n = 12 keeps the gap within about 0.6-0.9 dp over 20 Pa-1 kPa.
+  exponent: 12
   dp_avg: 0.005
+  gap: 0.75
+  design_pressure: 350
 structure:
   backend: fe
   case: float_square_half_structure
@@ -36,7 +41,8 @@ structure:
     - name: float
       type: rigid
       shape:
-        polygon: {points: [[0.25, 0.25], [0.35, 0.25], [0.35, 0.35], [0.25, 0.35]], node_spacing: 0.0025}
+        # nodes at dp/4: with n = 12 a wall of nodes at dp/2 is bumpy (docs/notes/issue-4.md)
+        polygon: {points: [[0.25, 0.25], [0.35, 0.25], [0.35, 0.35], [0.25, 0.35]], node_spacing: 0.00125}
       mass: 5.0              # 0.5 x 1000 kg/m^3 x 0.01 m^2 (per metre of width)
       constraints:
         - {dofs: [rz], phase: relaxation}
