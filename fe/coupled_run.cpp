@@ -32,7 +32,7 @@ using coupling::Participant;
 
 template <int D>
 int run_windows(Participant& part, const CaseSpec& spec, double contact_thickness, const std::string& out_dir,
-                double relaxation_damping) {
+                double relaxation_damping, const std::string& restart) {
   std::optional<Solver<D>> solver;
   try {
     solver.emplace(spec);
@@ -41,6 +41,18 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     part.abort(std::string("FE set-up failed: ") + e.what());
   }
   Solver<D>& s = *solver;
+  // Angles in history.csv are from the case's initial orientation, also after a restart.
+  const double angle0 = s.model().bodies.empty() ? 0.0 : s.model().bodies[0].angle;
+  if (!restart.empty()) {
+    // A transient from the relaxed state of an earlier job (wavestrike run --restart): the state at the
+    // end of its relaxation, then what the uninterrupted job does when the relaxation ends.
+    try {
+      s.read_restart(restart);
+      s.end_relaxation();
+    } catch (const std::exception& e) {
+      part.abort(std::string("FE restart failed: ") + e.what());
+    }
+  }
   // Interface nodes: their contact volume is the tributary area times the contact layer thickness
   // (contact.dp_avg), the V_j of the Cranfield contact potential.
   const auto& ids_int = s.interface_nodes();
@@ -66,7 +78,6 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
   std::vector<double> relaxed(probes.size(), 0.0);
   coupling::Phase phase = part.setup().relaxation_ticks > 0 ? coupling::Phase::relaxation : coupling::Phase::transient;
   if (phase == coupling::Phase::relaxation) s.set_phase(Phase::relaxation, relaxation_damping);
-  double angle0 = has_body ? model.bodies[0].angle : 0.0;
   long long windows = 0;
   double sub_steps = 0;
   const double wall_start = common::wall_seconds();
@@ -113,7 +124,10 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
       }
       history.row(row);
     }
-    if (w->write_restart) s.write_restart(out_dir + "/restart.h5");
+    if (w->write_restart) {
+      s.write_restart(out_dir + "/restart.h5");
+      if (phase == coupling::Phase::relaxation) s.write_restart(out_dir + "/relaxed.h5");
+    }
   }
   if (part.rank() == 0) {
     nlohmann::json j;
@@ -158,7 +172,9 @@ int run_coupled(int argc, char** argv) {
   CLI::App app{"wavestrike-fe (coupled back end)"};
   std::string case_file, out_dir;
   int threads = 0;
+  std::string restart;
   app.add_option("case", case_file)->required();
+  app.add_option("--restart", restart);
   app.add_option("--out", out_dir)->required();
   app.add_option("--threads", threads);
   app.allow_extras();
@@ -182,8 +198,8 @@ int run_coupled(int argc, char** argv) {
   } catch (const std::exception& e) {
     part.abort(e.what());
   }
-  return spec.dimension == 2 ? run_windows<2>(part, spec, thickness, out_dir, damping)
-                             : run_windows<3>(part, spec, thickness, out_dir, damping);
+  return spec.dimension == 2 ? run_windows<2>(part, spec, thickness, out_dir, damping, restart)
+                             : run_windows<3>(part, spec, thickness, out_dir, damping, restart);
 }
 
 }  // namespace wavestrike::fe

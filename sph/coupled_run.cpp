@@ -11,6 +11,7 @@
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/common/field_output.hpp"
 #include "wavestrike/common/logging.hpp"
+#include "wavestrike/common/restart_file.hpp"
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/coupling/participant.hpp"
@@ -77,6 +78,9 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   const double wall_start = common::wall_seconds();
   Phase phase = setup.relaxation_ticks > 0 && !opt.restart ? Phase::relaxation : Phase::transient;
   if (root && phase == Phase::relaxation) solver->set_damping(c.relaxation.damping);
+  if (root && opt.restart && setup.relaxation_ticks == 0 &&
+      common::RestartData::read(*opt.restart).text("phase") == "relaxed")
+    solver->reset_after_relaxation();  // what the uninterrupted job does when its relaxation ends
   double work_previous = 0, work_total = 0;
   long long windows = 0;
   double particle_steps = 0;

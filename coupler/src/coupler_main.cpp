@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
   app.add_option("case", case_file, "case file (YAML)")->required();
   app.add_option("--out", out_dir, "output folder of the coupler (history.csv, summary.json, progress.json)");
   app.add_flag("-v,--verbose", verbose, "log every window");
-  bool check_only = false;
+  bool check_only = false, from_relaxed = false;
+  app.add_flag("--from-relaxed", from_relaxed,
+               "the participants start from their relaxed.h5 files: skip the case's relaxation (wavestrike run --restart)");
   app.add_flag("--check", check_only, "validate the case's coupling section, print the schedule settings, exit");
   try {
     app.parse(argc, argv);
@@ -63,7 +65,11 @@ int main(int argc, char** argv) {
   // file must stop them too (abort_job), not leave them hanging.
   coupling::mpi::JobComms comms = coupling::mpi::connect(coupling::Role::coupler, &argc, &argv);
   try {
-    const coupler::CouplingCase c = coupler::CouplingCase::load(case_file);
+    coupler::CouplingCase c = coupler::CouplingCase::load(case_file);
+    if (from_relaxed) {
+      spdlog::info("participants restart from the end of the relaxation: the transient starts at t = 0");
+      c.relaxation_ticks = 0;
+    }
     if (!c.coupled())
       throw common::CaseError(case_file, 0, "structure",
                               "a fluid-only case (no `structure:` section) runs without the coupler: "

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <regex>
 #include <stdexcept>
@@ -77,6 +78,9 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   };
 
   if (!p.coupled) {
+    if (!o.restart_dir.empty())
+      throw std::invalid_argument("--restart is for coupled cases; a fluid-only case restarts with "
+                                  "wavestrike-sph CASE --out DIR --restart FILE");
     p.sph_out = o.out_dir;
     p.programs = {sph};
     if (o.sph_ranks == 1) {
@@ -101,11 +105,23 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   p.sph_out = o.out_dir + "/sph";
   p.fe_out = o.out_dir + "/fe";
   p.argv = mpirun();
-  const std::vector<std::string> contexts[] = {
+  std::vector<std::string> contexts[] = {
       {"-np", "1", "env", keep_mmap, keep_trim, coupler, case_file, "--out", p.coupler_out},
       {"-np", std::to_string(o.sph_ranks), "env", omp, keep_mmap, keep_trim, sph, case_file, "--out", p.sph_out},
       {"-np", "1", "env", "OMP_NUM_THREADS=1", keep_mmap, keep_trim, fe, case_file, "--out", p.fe_out},
   };
+  if (!o.restart_dir.empty()) {
+    for (const char* role : {"sph", "fe"}) {
+      const std::string f = o.restart_dir + "/" + role + "/relaxed.h5";
+      if (!std::filesystem::exists(f))
+        throw std::invalid_argument("--restart " + o.restart_dir + ": no " + f +
+                                    " (the folder of a coupled job that finished its relaxation)");
+    }
+    contexts[0].push_back("--from-relaxed");
+    p.restarted = true;
+    contexts[1].insert(contexts[1].end(), {"--restart", o.restart_dir + "/sph/relaxed.h5"});
+    contexts[2].insert(contexts[2].end(), {"--restart", o.restart_dir + "/fe/relaxed.h5"});
+  }
   for (std::size_t i = 0; i < 3; ++i) {
     if (i) p.argv.push_back(":");
     p.argv.insert(p.argv.end(), contexts[i].begin(), contexts[i].end());

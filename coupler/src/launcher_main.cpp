@@ -89,7 +89,7 @@ int run(const coupler::CouplingCase& c, const coupler::LaunchPlan& plan) {
   signal(SIGINT, forward_signal);
   signal(SIGTERM, forward_signal);
 
-  common::ProgressLine progress(common::SimClock::seconds(c.end_ticks + c.relaxation_ticks), 2.0);
+  common::ProgressLine progress(common::SimClock::seconds(c.end_ticks + (plan.restarted ? 0 : c.relaxation_ticks)), 2.0);
   const std::string progress_file = plan.coupled ? plan.coupler_out + "/progress.json" : "";
   std::string partial;
   char buffer[4096];
@@ -173,6 +173,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--sph-program", o.sph_program, "the SPH program (a name next to wavestrike, or a path; tests)");
   run_cmd->add_option("--mpiexec", o.mpiexec, "the MPI launcher");
   run_cmd->add_flag("--dry-run", dry_run, "print the command line and exit");
+  run_cmd->add_option("--restart", o.restart_dir,
+                      "start the transient from an earlier job's relaxed state (its output folder: sph/relaxed.h5, "
+                      "fe/relaxed.h5); the relaxation is skipped");
   CLI11_PARSE(app, argc, argv);
 
   o.bin_dir = own_dir();

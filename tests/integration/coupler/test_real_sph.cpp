@@ -86,3 +86,40 @@ TEST(RealSph, BadStructureSectionIsRefusedBeforeTheJobStarts) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
   EXPECT_LT(r.wall_s, 10.0);
 }
+
+// Coupled restart: a job relaxes and runs its transient; a second job starts the same transient from the
+// first one's relaxed.h5 files (`wavestrike run --restart DIR`, the relaxation skipped). The reference is
+// the uninterrupted job itself: the float's height and vertical speed and the fluid's kinetic energy at
+// the end must agree to round-off (the state is restored bitwise; only sums that are zero by symmetry,
+// ~1e-15, differ in their last digits).
+TEST(RealSph, TransientFromTheRelaxedFilesMatchesTheUninterruptedJob) {
+  const std::string dir = test_dir("real_sph_restart");
+  std::ifstream in(std::string(WAVESTRIKE_SOURCE_DIR) + "/cases/float_square_half/case.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto replace_all = [&](const std::string& from, const std::string& to) {
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  };
+  replace_all("end: 10.0", "end: 0.03");
+  replace_all("duration: 0.5,", "duration: 0.03,");
+  const std::string c = write_file(dir + "/case.yaml", text);
+  const JobResult a = launch_real(c, dir + "/full");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const JobResult b = run_command(std::string(WAVESTRIKE_LAUNCHER_EXE) + " run " + c + " --out " + dir +
+                                  "/restarted --restart " + dir + "/full --timeout 120");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(read_json(dir + "/restarted/summary.json")["windows_relaxation"], 0);
+  const auto fa = wavestrike::common::CsvTable::read(dir + "/full/fe/history.csv");
+  const auto fb = wavestrike::common::CsvTable::read(dir + "/restarted/fe/history.csv");
+  const auto sa = wavestrike::common::CsvTable::read(dir + "/full/sph/history.csv");
+  const auto sb = wavestrike::common::CsvTable::read(dir + "/restarted/sph/history.csv");
+  ASSERT_DOUBLE_EQ(fa.column("t").back(), fb.column("t").back());
+  EXPECT_NEAR(fb.column("y").back(), fa.column("y").back(), 1e-12);
+  EXPECT_NEAR(fb.column("vy").back(), fa.column("vy").back(), 1e-9 * std::abs(fa.column("vy").back()));
+  EXPECT_NEAR(sb.column("kinetic_energy").back(), sa.column("kinetic_energy").back(),
+              1e-9 * sa.column("kinetic_energy").back());
+  // A missing relaxed state is bad input, before anything runs.
+  const JobResult bad = run_command(std::string(WAVESTRIKE_LAUNCHER_EXE) + " run " + c + " --out " + dir +
+                                    "/none --restart " + dir + "/nowhere");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("relaxed.h5"), std::string::npos) << bad.output;
+}

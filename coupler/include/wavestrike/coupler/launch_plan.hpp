@@ -20,11 +20,15 @@ struct LaunchOptions {
   std::string sph_program = "wavestrike-sph";  ///< a name in bin_dir, or a path
   std::string mpiexec = "mpirun";
   bool as_root = false;                     ///< adds --allow-run-as-root
+  /// An earlier job's output folder: the transient starts from its relaxed.h5 files (sph/, fe/), the
+  /// coupler skips the relaxation. Empty: the case's own relaxation, if any.
+  std::string restart_dir;
 };
 
 struct LaunchPlan {
   std::vector<std::string> argv;  ///< the command, argv[0] first
   bool coupled = false;
+  bool restarted = false;         ///< from an earlier job's relaxed state (LaunchOptions::restart_dir)
   int sph_threads = 1;            ///< OMP_NUM_THREADS of each SPH rank
   bool oversubscribe = false;
   std::vector<std::string> programs;  ///< every program the command runs (to check they exist)
