@@ -41,32 +41,19 @@ TEST(Geometry, RotatedSquarePolygonMatchesItsBodyFrameTest) {
   EXPECT_NEAR(inside_exact * dp * dp, a * a, 0.05 * a * a);  // 400 lattice cells of the 0.01 m^2
 }
 
+// A fluid-only 2D case whose fluid is one polygon of the given points (YAML), starting on line 2.
+std::string polygon_case(const std::string& points) {
+  return "\nname: poly\ndimension: 2\ntime: {end: 1.0, output_interval: 0.1}\n"
+         "fluid: {density: 1000, sound_speed: 20, gravity: [0, -9.81]}\nnumerics: {particle_spacing: 0.01}\n"
+         "geometry:\n  domain: {min: [-0.1, -0.1], max: [0.3, 0.3]}\n  fluid:\n    - polygon: {points: " +
+         points + "}\n";
+}
+
 TEST(Geometry, PolygonInTheCaseFile) {
-  const std::string text = R"(
-name: poly
-dimension: 2
-time: {end: 1.0, output_interval: 0.1}
-fluid: {density: 1000, sound_speed: 20, gravity: [0, -9.81]}
-numerics: {particle_spacing: 0.01}
-geometry:
-  domain: {min: [-0.1, -0.1], max: [0.3, 0.3]}
-  fluid:
-    - polygon: {points: [[0, 0], [0.2, 0], [0, 0.2]]}
-)";
-  const SphCase c = parse_sph_case(common::CaseNode::load_string(text, "poly.yaml"));
+  const SphCase c = parse_sph_case(common::CaseNode::load_string(polygon_case("[[0, 0], [0.2, 0], [0, 0.2]]"), "poly.yaml"));
   // A right triangle of legs 0.2: 20 x 20 lattice cells, those with centres below the hypotenuse.
   EXPECT_EQ(build_particles<2>(c).size(), 190u);  // sum_{k=0}^{19} (19 - k) = 190 strictly inside
-  const std::string bad = R"(
-name: poly
-dimension: 2
-time: {end: 1.0, output_interval: 0.1}
-fluid: {density: 1000, sound_speed: 20, gravity: [0, -9.81]}
-numerics: {particle_spacing: 0.01}
-geometry:
-  domain: {min: [-0.1, -0.1], max: [0.3, 0.3]}
-  fluid:
-    - polygon: {points: [[0, 0], [0.2, 0]]}
-)";
+  const std::string bad = polygon_case("[[0, 0], [0.2, 0]]");
   try {
     parse_sph_case(common::CaseNode::load_string(bad, "bad.yaml"));
     FAIL();
