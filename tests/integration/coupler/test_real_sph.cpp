@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <numeric>
+#include <regex>
 
 #include "job_runner.hpp"
 #include "wavestrike/common/run_output.hpp"
@@ -96,11 +97,10 @@ TEST(RealSph, TransientFromTheRelaxedFilesMatchesTheUninterruptedJob) {
   const std::string dir = test_dir("real_sph_restart");
   std::ifstream in(std::string(WAVESTRIKE_SOURCE_DIR) + "/cases/float_square_half/case.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto replace_all = [&](const std::string& from, const std::string& to) {
-    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
-  };
-  replace_all("end: 10.0", "end: 0.03");
-  replace_all("duration: 0.5,", "duration: 0.03,");
+  // Cut both phases to 0.03 s (the fluid's and the structure's end times, and the relaxation).
+  text = std::regex_replace(text, std::regex(R"(end: [0-9.]+)"), "end: 0.03");
+  text = std::regex_replace(text, std::regex(R"(duration: [0-9.]+,)"), "duration: 0.03,");
+  ASSERT_NE(text.find("duration: 0.03,"), std::string::npos);
   const std::string c = write_file(dir + "/case.yaml", text);
   const JobResult a = launch_real(c, dir + "/full");
   ASSERT_EQ(a.exit_code, 0) << a.output;
