@@ -43,6 +43,20 @@ std::pair<common::Field, common::Field> node_fields(const Model<D>& m, const std
   return {disp, vel};
 }
 
+/// The nodes a frame's cells use, numbered compactly in first-use order (frame point k is model node ids[k]).
+struct CompactNodes {
+  explicit CompactNodes(std::size_t model_nodes) : map(model_nodes, -1) {}
+  long use(int n) {
+    if (map[n] < 0) {
+      map[n] = static_cast<long>(ids.size());
+      ids.push_back(n);
+    }
+    return map[n];
+  }
+  std::vector<long> map;
+  std::vector<int> ids;
+};
+
 template <int D>
 common::FieldFrame line_frame(const Solver<D>& s) {
   const auto& m = s.model();
@@ -51,21 +65,13 @@ common::FieldFrame line_frame(const Solver<D>& s) {
   f.time = s.time();
   f.topology = "Polyline";
   f.nodes_per_cell = 2;
-  // points: all deformable-element nodes (a node-id map keeps connectivity compact)
-  std::vector<long> map(m.nodes(), -1);
-  std::vector<int> ids;
-  auto use = [&](int n) {
-    if (map[n] < 0) {
-      map[n] = static_cast<long>(ids.size());
-      ids.push_back(n);
-    }
-    return map[n];
-  };
+  // points: all deformable-element nodes, numbered compactly
+  CompactNodes nodes(m.nodes());
   for (const auto& e : m.trusses.nodes)
-    for (int k : e) f.connectivity.push_back(use(k));
+    for (int k : e) f.connectivity.push_back(nodes.use(k));
   for (const auto& e : m.beams.nodes)
-    for (int k : e) f.connectivity.push_back(use(k));
-  auto [disp, vel] = node_fields(m, ids, f);
+    for (int k : e) f.connectivity.push_back(nodes.use(k));
+  auto [disp, vel] = node_fields(m, nodes.ids, f);
   common::Field axial{"axial_force", 1, {}}, stress{"stress", 1, {}}, eps{"effective_plastic_strain", 1, {}};
   for (std::size_t e = 0; e < m.trusses.size(); ++e) {
     axial.values.push_back(m.trusses.axial_force[e]);
@@ -90,17 +96,10 @@ common::FieldFrame shell_frame(const Solver<D>& s) {
   f.time = s.time();
   f.topology = "Quadrilateral";
   f.nodes_per_cell = 4;
-  std::vector<long> map(m.nodes(), -1);
-  std::vector<int> ids;
+  CompactNodes nodes(m.nodes());
   for (const auto& e : m.shells.nodes)
-    for (int k : e) {
-      if (map[k] < 0) {
-        map[k] = static_cast<long>(ids.size());
-        ids.push_back(k);
-      }
-      f.connectivity.push_back(map[k]);
-    }
-  auto [disp, vel] = node_fields(m, ids, f);
+    for (int k : e) f.connectivity.push_back(nodes.use(k));
+  auto [disp, vel] = node_fields(m, nodes.ids, f);
   common::Field vm{"von_mises_stress", 1, m.shells.max_von_mises},
       eps{"effective_plastic_strain", 1, m.shells.max_eps_bar};
   f.point_fields = {disp, vel};

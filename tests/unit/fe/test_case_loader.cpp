@@ -1,6 +1,7 @@
 // Case loading: good cases load; malformed ones raise CaseError naming file, line, key and allowed values.
 #include <gtest/gtest.h>
 
+#include "case_error.hpp"
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/fe/case_spec.hpp"
 
@@ -18,14 +19,7 @@ parts:
   - {name: beam, type: beam, material: steel, line: {from: [0, 0], to: [1, 0], elements: 4}, thickness: 0.01}
 )";
 
-std::string error_of(const std::string& text) {
-  try {
-    load_case_string(text, "bad.yaml");
-  } catch (const CaseError& e) {
-    return e.what();
-  }
-  return "";
-}
+using wavestrike::fe::test::error_of;
 }  // namespace
 
 TEST(CaseLoader, GoodCase) {

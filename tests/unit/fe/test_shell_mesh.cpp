@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "case_error.hpp"
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/fe/case_spec.hpp"
 #include "wavestrike/fe/io/gmsh.hpp"
@@ -30,14 +31,7 @@ std::string shell_case(const std::string& geometry) {
          geometry + "}\n";
 }
 
-std::string error_of(const std::string& text) {
-  try {
-    load_case_string(text, "bad.yaml");
-  } catch (const CaseError& e) {
-    return e.what();
-  }
-  return "";
-}
+using wavestrike::fe::test::error_of;
 
 double quad_area(const Model<3>& m, std::size_t e) {
   const auto& q = m.shells.nodes[e];

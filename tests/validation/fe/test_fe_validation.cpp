@@ -114,12 +114,13 @@ TEST(FeValidation, CantileverBeam2D) {
   EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
 }
 
-// Large tip load P L^2/EI = 3: tip deflection and shortening within 2 % of the elastica table
-// (cases/fe_cantilever_elastica_2d/cantilever_elastica_tip_load.csv, from reference-data/fe_structural).
-TEST(FeValidation, CantileverElastica2D) {
-  const auto s = run_case("fe_cantilever_elastica_2d");
+// The case's tip deflection and shortening at P L^2/EI = 3 within 2 % of the elastica table copied into
+// its folder (cantilever_elastica_tip_load.csv, from reference-data/fe_structural), energy balance <= 1 %.
+namespace {
+void check_elastica_case(const std::string& name) {
+  const auto s = run_case(name);
   expect_all_pass(s);
-  const auto table = wavestrike::common::CsvTable::read(kSource + "/cases/fe_cantilever_elastica_2d/cantilever_elastica_tip_load.csv");
+  const auto table = wavestrike::common::CsvTable::read(kSource + "/cases/" + name + "/cantilever_elastica_tip_load.csv");
   const auto load = table.column("P_L2_over_EI"), w = table.column("tip_vertical_deflection_over_L"),
              u = table.column("tip_horizontal_shortening_over_L");
   std::size_t row = 0;
@@ -128,6 +129,13 @@ TEST(FeValidation, CantileverElastica2D) {
   EXPECT_NEAR(-metric(s, "tip_deflection_over_L"), w[row], 0.02 * w[row]);
   EXPECT_NEAR(-metric(s, "tip_shortening_over_L"), u[row], 0.02 * u[row]);
   EXPECT_LE(metric(s, "energy_balance_error"), 0.01);
+}
+}  // namespace
+
+// Large tip load P L^2/EI = 3: tip deflection and shortening within 2 % of the elastica table
+// (cases/fe_cantilever_elastica_2d/cantilever_elastica_tip_load.csv, from reference-data/fe_structural).
+TEST(FeValidation, CantileverElastica2D) {
+  check_elastica_case("fe_cantilever_elastica_2d");
 }
 
 // Turek & Hron (2006) CSM3 under gravity: amplitude and frequency of Uy at point A over 0-10 s against
@@ -166,17 +174,7 @@ TEST(FeValidation, CantileverShell3D) {
 
 // The shell strip under P L^2/EI = 3: within 2 % of the elastica table.
 TEST(FeValidation, CantileverElasticaShell3D) {
-  const auto s = run_case("fe_cantilever_elastica_shell_3d");
-  expect_all_pass(s);
-  const auto table =
-      wavestrike::common::CsvTable::read(kSource + "/cases/fe_cantilever_elastica_shell_3d/cantilever_elastica_tip_load.csv");
-  const auto load = table.column("P_L2_over_EI"), w = table.column("tip_vertical_deflection_over_L"),
-             u = table.column("tip_horizontal_shortening_over_L");
-  std::size_t row = 0;
-  while (row < load.size() && load[row] != 3.0) ++row;
-  ASSERT_LT(row, load.size());
-  EXPECT_NEAR(-metric(s, "tip_deflection_over_L"), w[row], 0.02 * w[row]);
-  EXPECT_NEAR(-metric(s, "tip_shortening_over_L"), u[row], 0.02 * u[row]);
+  check_elastica_case("fe_cantilever_elastica_shell_3d");
 }
 
 // Bad case files: exit 2, a message naming file, line and key (with the allowed values), nothing written.
