@@ -448,7 +448,8 @@ ProbeSpec probe(const CaseNode& n, int dim) {
     n.allow_keys({"name", "body", "quantity", "component"});
     p.kind = ProbeSpec::Kind::body;
     p.body = n.text("body");
-    p.quantity = n.choice("quantity", {"position", "velocity", "angle", "angular_velocity", "angular_momentum"});
+    p.quantity = n.choice("quantity", {"position", "velocity", "angle", "angular_velocity", "angular_momentum",
+                                        "interface_force", "interface_moment"});
   } else {
     n.allow_keys({"name", "energy"});
     p.kind = ProbeSpec::Kind::energy;
@@ -456,7 +457,9 @@ ProbeSpec probe(const CaseNode& n, int dim) {
     p.component = "magnitude";
     return p;
   }
-  if (p.quantity == "rotation" || p.quantity == "angle" || (dim == 2 && p.quantity == "angular_velocity")) {
+  const bool rotational = p.quantity == "rotation" || p.quantity == "angle" ||
+                          (dim == 2 && (p.quantity == "angular_velocity" || p.quantity == "interface_moment"));
+  if (rotational) {
     if (dim == 3 && p.quantity != "rotation") {
       p.component = n.choice("component", {"x", "y", "z", "magnitude"});
     } else {

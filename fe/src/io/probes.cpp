@@ -26,7 +26,8 @@ std::string Probe<D>::unit() const {
   if (spec_.kind == ProbeSpec::Kind::energy) return "J";
   if (q == "displacement" || q == "position") return "m";
   if (q == "velocity") return "m/s";
-  if (q == "reaction") return "N";
+  if (q == "reaction" || q == "interface_force") return "N";
+  if (q == "interface_moment") return "N m";
   if (q == "rotation" || q == "angle") return "deg";
   if (q == "angular_velocity") return "deg/s";
   if (q == "angular_momentum") return "kg m2/s";
@@ -68,6 +69,21 @@ double Probe<D>::sample(const Solver<D>& solver) const {
   if (q == "velocity") return component(b.v_cg, spec_.component);
   if (q == "angular_momentum") return component(b.angular_momentum, spec_.component);
   if (q == "angular_velocity") return deg * component(b.angular_velocity(), spec_.component);
+  if (q == "interface_force" || q == "interface_moment") {
+    // The coupling partner's force on the body and its moment about the centre of mass: with the body
+    // held (a relaxation constraint) this is the fluid's restoring moment at the held attitude.
+    Vec<D> force = Vec<D>::Zero();
+    Eigen::Matrix<Real, D == 2 ? 1 : 3, 1> moment = decltype(moment)::Zero();
+    for (int n : b.nodes) {
+      const Vec<D> r = m.x[n] - b.x_cg, f = m.f_interface[n];
+      force += f;
+      if constexpr (D == 2)
+        moment[0] += r[0] * f[1] - r[1] * f[0];
+      else
+        moment += r.cross(f);
+    }
+    return q == "interface_force" ? component(force, spec_.component) : component(moment, spec_.component);
+  }
   if constexpr (D == 2) {
     return deg * b.angle;
   } else {

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/io/probes.hpp"
 #include "wavestrike/fe/solver.hpp"
 
 using namespace wavestrike::fe;
@@ -148,4 +149,43 @@ TEST(Solver, OneAndTwoThreadsAreBitwiseIdentical) {
   EXPECT_EQ(a.second.initial, b.second.initial);
   EXPECT_GT(a.second.internal, 0.0);
   EXPECT_GT(a.second.kinetic, 0.0);
+}
+
+// The body probes `interface_force` and `interface_moment`: the coupling partner's force on a rigid body
+// and its moment about the centre of mass. Reference: the lever rule for a force on one corner of the
+// square (moment = r x F about the centre), and zero moment for equal forces on every node of the
+// symmetric square.
+TEST(Solver, InterfaceForceAndMomentProbes) {
+  const std::string text = std::string(kOscillator) +
+                           "probes:\n"
+                           "  - {name: fy, body: block, quantity: interface_force, component: y}\n"
+                           "  - {name: fx, body: block, quantity: interface_force, component: x}\n"
+                           "  - {name: mz, body: block, quantity: interface_moment}\n";
+  const auto spec = load_case_string(text, "probes.yaml");
+  Solver<2> s(spec);
+  const Probe<2> fy(spec.probes[0], s), fx(spec.probes[1], s), mz(spec.probes[2], s);
+  EXPECT_EQ(mz.unit(), "N m");
+  EXPECT_EQ(fy.unit(), "N");
+  const auto& ids = s.interface_nodes();
+  const auto& x = s.model().x;
+  std::vector<double> f(ids.size() * 2, 0.0);
+  // 3 N up and 2 N to the left at the corner (0.5, -0.5): M = 0.5 * 3 - (-0.5) * (-2) = 0.5 N m
+  std::size_t corner = ids.size();
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    if (std::abs(x[ids[i]][0] - 0.5) < 1e-12 && std::abs(x[ids[i]][1] + 0.5) < 1e-12) corner = i;
+  ASSERT_LT(corner, ids.size());
+  f[2 * corner] = -2.0;
+  f[2 * corner + 1] = 3.0;
+  s.set_interface_forces(f);
+  EXPECT_NEAR(fy.sample(s), 3.0, 1e-12);
+  EXPECT_NEAR(fx.sample(s), -2.0, 1e-12);
+  EXPECT_NEAR(mz.sample(s), 0.5, 1e-12);
+  // the same total spread over all the nodes of the square: no moment about its centre
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    f[2 * i] = -2.0 / ids.size();
+    f[2 * i + 1] = 3.0 / ids.size();
+  }
+  s.set_interface_forces(f);
+  EXPECT_NEAR(fy.sample(s), 3.0, 1e-12);
+  EXPECT_NEAR(mz.sample(s), 0.0, 1e-12);
 }
