@@ -11,7 +11,7 @@ does), a probe of the fluid's moment on the body about its centre of mass, and a
 interval. The coupled relaxation holds the rotation and leaves the heave free, so at its end the moment is
 the fluid's restoring moment at that tilt. The reference is Archimedes: the submerged part of the square
 at the draft that displaces the body's weight, M = W (x_B - x_G) (FORMULAS.md 5.1). The script prints the
-moment against the reference, the tilt at which the SPH moment vanishes (a linear fit through the
+moment against the reference and the water level the SPH's deep pressure extrapolates to, the tilt at which the SPH moment vanishes (a linear fit through the
 tilts), and writes DIR/restoring_moment.csv and DIR/restoring_moment.png.
 
 The tilt where the held moment vanishes is the statics of the model: if it matches the free run's final
@@ -124,8 +124,9 @@ def case_copy(dp, theta):
 
 def waterline_breakdown(run_dir):
     """From the relaxed states: the fluid's hydrostatic level (the zero of a linear fit of the particle
-    pressure against height, away from the body), the moment that hydrostatic pressure at that level would
-    put on the body's nodes as they stand, and the node pressures p = -f.n / ds along the surface."""
+    pressure against height, deep and away from the body), the node pressures p = -f.n / ds along the
+    surface, and the hydrostatic pressure at that level on the nodes as they stand (for the plot: the
+    level is fitted, so it is a picture of where the pressure departs, not a second reference)."""
     import h5py
     with h5py.File(os.path.join(run_dir, "fe", "relaxed.h5")) as fe, h5py.File(os.path.join(run_dir, "sph", "relaxed.h5")) as sph:
         x = np.array(fe["x"]).reshape(-1, 2)
@@ -137,17 +138,18 @@ def waterline_breakdown(run_dir):
     away = fluid & (np.abs(px[:, 0] - cg[0]) > 1.5 * side) & (px[:, 1] < cg[1] - side)
     slope, intercept = np.polyfit(px[away, 1], p[away], 1)
     level = -intercept / slope
+    # the free surface's own departure from hydrostatic, away from the body: the top particle layer
+    dp_run = float(re.search(r"dp_([0-9.eE+-]+)_theta", os.path.basename(run_dir)).group(1))
+    top = fluid & (np.abs(px[:, 0] - cg[0]) > 1.5 * side) & (level - px[:, 1] < dp_run)
+    top_excess = float(np.mean(p[top] - rho * g * (level - px[top, 1]))) / (rho * g * dp_run)
     ds = 0.5 * np.linalg.norm(np.roll(x, -1, 0) - np.roll(x, 1, 0), axis=1)
     tangent = np.roll(x, -1, 0) - np.roll(x, 1, 0)
     normal = np.stack([tangent[:, 1], -tangent[:, 0]], 1) / np.linalg.norm(tangent, axis=1)[:, None]
     if np.mean(np.sum((x - cg) * normal, 1)) < 0:
         normal = -normal
     p_hyd = rho * g * np.clip(level - x[:, 1], 0, None)
-    f_hyd = -(p_hyd * ds)[:, None] * normal
-    r = x - cg
-    m_hyd = float(np.sum(r[:, 0] * f_hyd[:, 1] - r[:, 1] * f_hyd[:, 0]))
     depth = level - x[:, 1]
-    return {"level": level, "moment_hydrostatic": m_hyd, "depth": depth, "p_node": -np.sum(f * normal, 1) / ds,
+    return {"level": level, "top_layer_excess": top_excess, "depth": depth, "p_node": -np.sum(f * normal, 1) / ds,
             "p_hyd": p_hyd, "arc": np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])}
 
 
@@ -181,7 +183,7 @@ for dp in spacings:
         breakdowns[(dp, theta)] = wb
         results.append({"dp_m": dp, "theta_deg": theta, "moment_sph_Nm": m, "moment_sph_std_Nm": sd,
                         "moment_archimedes_Nm": archimedes_moment(theta),
-                        "moment_hydrostatic_at_sph_level_Nm": wb["moment_hydrostatic"], "wall_s": wall})
+                        "water_level_m": wb["level"], "top_layer_excess_rho_g_dp": wb["top_layer_excess"], "wall_s": wall})
 
 with open(os.path.join(args.out, "restoring_moment.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(results[0]))
@@ -190,13 +192,13 @@ with open(os.path.join(args.out, "restoring_moment.csv"), "w", newline="") as f:
 
 print(f"\nsquare {side:g} m, mass {mass:g} kg/m; moment about G [N m/m], averaged over the last {args.average:g} s of a "
       f"{args.relaxation:g} s relaxation")
-print("(hydrostatic: the SPH's own water level, its pressure at the nodes where they stand)")
-print(f"{'dp [m]':>8} {'tilt':>8} {'SPH':>11} {'(std)':>9} {'Archimedes':>11} {'SPH - Arch.':>12} {'hydrostatic':>12} {'SPH - hydr.':>12}")
+print("(water level: where the deep particles' pressure extrapolates to zero; top layer: the mean pressure of the\n"
+      " particles within dp of it, away from the body, above that hydrostatic line, in rho g dp)")
+print(f"{'dp [m]':>8} {'tilt':>8} {'SPH':>11} {'(std)':>9} {'Archimedes':>11} {'SPH - Arch.':>12} {'water level':>12} {'top layer':>10}")
 zero_tilts = {}
 for r in results:
     print(f"{r['dp_m']:8g} {r['theta_deg']:8.3f} {r['moment_sph_Nm']:11.5f} {r['moment_sph_std_Nm']:9.5f} "
-          f"{r['moment_archimedes_Nm']:11.5f} {r['moment_sph_Nm'] - r['moment_archimedes_Nm']:12.5f} "
-          f"{r['moment_hydrostatic_at_sph_level_Nm']:12.5f} {r['moment_sph_Nm'] - r['moment_hydrostatic_at_sph_level_Nm']:12.5f}")
+          f"{r['moment_archimedes_Nm']:11.5f} {r['moment_sph_Nm'] - r['moment_archimedes_Nm']:12.5f} {r['water_level_m']:12.5f} {r['top_layer_excess_rho_g_dp']:+10.2f}")
 for dp in spacings:
     rs = [r for r in results if r["dp_m"] == dp]
     if len(rs) >= 2:
