@@ -38,12 +38,18 @@ ap.add_argument("--relaxation", type=float, default=1.5, help="relaxation durati
 ap.add_argument("--average", type=float, default=0.25, help="average the moment over the last ... s of relaxation")
 ap.add_argument("--out", default=os.path.join(root, "out", "float_restoring_moment"))
 ap.add_argument("--build", default=os.path.join(root, "build"))
+ap.add_argument("--launcher", help="the wavestrike launcher (default: BUILD/bin/wavestrike)")
+ap.add_argument("--job-timeout", type=int, help="passed to `wavestrike run --timeout` [s]")
 ap.add_argument("--reuse", action="store_true", help="take existing runs' output instead of running them again")
+ap.add_argument("--check-heave", type=float, metavar="TOL_DP",
+                help="exit 1 unless every held run's centre height is Archimedes' within TOL_DP particle spacings "
+                     "and the fluid's vertical force is the weight within 1 %% (the water level from the SPH's own "
+                     "fluid volume, sum m/rho); the moment is reported, not checked")
 args = ap.parse_args()
 angles = [float(a) for a in args.angles.split(",")]
 spacings = [float(s) for s in args.spacings.split(",")]
 os.makedirs(args.out, exist_ok=True)
-launcher = os.path.join(args.build, "bin", "wavestrike")
+launcher = args.launcher or os.path.join(args.build, "bin", "wavestrike")
 text = open(args.case).read()
 
 
@@ -62,6 +68,8 @@ square = np.array(json.loads(pts.group(1)))
 centre = square.mean(axis=0)
 side = float(np.linalg.norm(square[1] - square[0]))
 mass = float(re.search(r"^\s*mass:\s*([0-9.eE+-]+)", text, re.M).group(1))
+box = re.search(r"box:\s*\{min:\s*\[([^\]]*)\],\s*max:\s*\[([^\]]*)\]\}", text)
+tank_width = float(box.group(2).split(",")[0]) - float(box.group(1).split(",")[0])  # the fluid's box
 rho = float(re.search(r"^\s*density:\s*([0-9.eE+-]+)", text, re.M).group(1))
 g = 9.81
 
@@ -93,8 +101,9 @@ def area_centroid(poly):
     return a, np.array([((x + x1) * cr).sum(), ((y + y1) * cr).sum()]) / (6 * a)
 
 
-def archimedes_moment(theta_deg):
-    """Moment about G of the buoyancy on the square at the draft that floats it [N m per metre]."""
+def archimedes_draft(theta_deg):
+    """The square at the draft that floats it: (waterline height above G [m], moment of the buoyancy about
+    G [N m per metre])."""
     p = square_at(theta_deg) - centre
     need = mass / rho
     lo, hi = p[:, 1].min(), p[:, 1].max()
@@ -104,7 +113,11 @@ def archimedes_moment(theta_deg):
         a = area_centroid(sub)[0] if len(sub) > 2 else 0.0
         lo, hi = (level, hi) if a < need else (lo, level)
     _, b = area_centroid(clip_below(p, level))
-    return b[0] * mass * g  # r x F with r = B - G and F = (0, W)
+    return level, b[0] * mass * g  # r x F with r = B - G and F = (0, W)
+
+
+def archimedes_moment(theta_deg):
+    return archimedes_draft(theta_deg)[1]
 
 
 def case_copy(dp, theta):
@@ -134,6 +147,7 @@ def waterline_breakdown(run_dir):
         px = np.array(sph["x"]).reshape(-1, 2)
         fluid = np.array(sph["i_kind"]) == 0
         p = np.array(sph["p"])
+        fluid_volume = float(np.sum(np.array(sph["mass"])[fluid] / np.array(sph["rho"])[fluid]))
     cg = x.mean(axis=0)  # the nodes of a uniform square: their mean is its centre of mass
     away = fluid & (np.abs(px[:, 0] - cg[0]) > 1.5 * side) & (px[:, 1] < cg[1] - side)
     slope, intercept = np.polyfit(px[away, 1], p[away], 1)
@@ -149,7 +163,8 @@ def waterline_breakdown(run_dir):
         normal = -normal
     p_hyd = rho * g * np.clip(level - x[:, 1], 0, None)
     depth = level - x[:, 1]
-    return {"level": level, "top_layer_excess": top_excess, "depth": depth, "p_node": -np.sum(f * normal, 1) / ds,
+    return {"level": level, "top_layer_excess": top_excess, "depth": depth, "fluid_volume": fluid_volume,
+            "centre_y": float(cg[1]), "force_y": float(f[:, 1].sum()), "p_node": -np.sum(f * normal, 1) / ds,
             "p_hyd": p_hyd, "arc": np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])}
 
 
@@ -174,7 +189,8 @@ for dp in spacings:
             with open(case, "w") as f:
                 f.write(case_copy(dp, theta))
             print(f"== {label}: wavestrike run {case} --out {d}", flush=True)
-            rc = subprocess.call([launcher, "run", case, "--out", d])
+            extra = ["--timeout", str(args.job_timeout)] if args.job_timeout else []
+            rc = subprocess.call([launcher, "run", case, "--out", d] + extra)
             if rc != 0:
                 sys.exit(f"{label}: the run failed (exit {rc}); see {d}")
         m, sd = relaxed_moment(os.path.join(d, "fe", "history.csv"))
@@ -183,7 +199,13 @@ for dp in spacings:
         breakdowns[(dp, theta)] = wb
         results.append({"dp_m": dp, "theta_deg": theta, "moment_sph_Nm": m, "moment_sph_std_Nm": sd,
                         "moment_archimedes_Nm": archimedes_moment(theta),
-                        "water_level_m": wb["level"], "top_layer_excess_rho_g_dp": wb["top_layer_excess"], "wall_s": wall})
+                        "water_level_m": wb["level"], "top_layer_excess_rho_g_dp": wb["top_layer_excess"],
+                        # Archimedes' heave: the still-water level holds the fluid's own volume and the
+                        # displaced volume m/rho across the tank; the centre sits at that level minus the
+                        # waterline's height above G at the held tilt
+                        "centre_y_sph_m": wb["centre_y"],
+                        "centre_y_archimedes_m": (wb["fluid_volume"] + mass / rho) / tank_width - archimedes_draft(theta)[0],
+                        "force_y_sph_N": wb["force_y"], "wall_s": wall})
 
 with open(os.path.join(args.out, "restoring_moment.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(results[0]))
@@ -206,9 +228,10 @@ for dp in spacings:
         zero_tilts[dp] = -m0 / k
         print(f"dp {dp:g} m: the SPH moment vanishes at {zero_tilts[dp]:.2f} deg from the face "
               f"(linear fit; slope {k:.5f} N m/deg)")
-ka, ma = np.polyfit(angles, [archimedes_moment(a) for a in angles], 1)
-print(f"Archimedes: zero at {-ma / ka:.2f} deg by the same linear fit (exact equilibrium: the table in "
-      f"reference-data/float_stability)")
+if len(angles) >= 2:
+    ka, ma = np.polyfit(angles, [archimedes_moment(a) for a in angles], 1)
+    print(f"Archimedes: zero at {-ma / ka:.2f} deg by the same linear fit (exact equilibrium: the table in "
+          f"reference-data/float_stability)")
 
 import matplotlib
 matplotlib.use("Agg")
@@ -250,3 +273,17 @@ ax2.legend(fontsize=8)
 fig.tight_layout()
 fig.savefig(os.path.join(args.out, "restoring_moment.png"), dpi=120)
 print(f"wrote {os.path.join(args.out, 'restoring_moment.csv')} and restoring_moment.png")
+
+if args.check_heave is not None:
+    failed = []
+    for r in results:
+        dz = r["centre_y_sph_m"] - r["centre_y_archimedes_m"]
+        df = r["force_y_sph_N"] / (mass * g) - 1
+        ok = abs(dz) <= args.check_heave * r["dp_m"] and abs(df) <= 0.01
+        print(f"check dp {r['dp_m']:g} tilt {r['theta_deg']:g}: centre {r['centre_y_sph_m']:.5f} m against Archimedes "
+              f"{r['centre_y_archimedes_m']:.5f} m ({dz / r['dp_m']:+.3f} dp, limit {args.check_heave:g}); vertical force "
+              f"{r['force_y_sph_N']:.4f} N/m against the weight {mass * g:.4f} ({100 * df:+.2f} %, limit 1 %): "
+              f"{'ok' if ok else 'FAIL'}")
+        if not ok:
+            failed.append(r)
+    sys.exit(1 if failed else 0)

@@ -40,3 +40,14 @@ add_test(NAME coupler_check_bad_key_message
   COMMAND wavestrike-coupler --check ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_coupling_key.yaml)
 set_tests_properties(coupler_check_bad_key_message PROPERTIES LABELS integration TIMEOUT 10
   PASS_REGULAR_EXPRESSION "bad_coupling_key.yaml:6: key 'coupling.max_nsub': unknown key")
+
+# The real SPH and the real FE: a square float of a quarter of the water's density, held at its exact
+# equilibrium tilt (26.565 deg) with the heave free, relaxed. Its centre must sit at Archimedes' height
+# (the water level from the fluid's own volume) within 0.1 dp, and the fluid's vertical force must be its
+# weight within 1 % (a/10, 3 s of relaxation: ~20-40 s). The restoring moment is printed, not checked: it
+# carries the known bias of docs/notes/issue-4.md.
+add_test(NAME coupled_held_float_rides_at_archimedes_draft
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/float_restoring_moment.py
+          --launcher $<TARGET_FILE:wavestrike> --job-timeout 240 --spacings 0.01 --angles 26.565
+          --relaxation 3 --average 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/runs/held_float --check-heave 0.1)
+set_tests_properties(coupled_held_float_rides_at_archimedes_draft PROPERTIES LABELS integration TIMEOUT 300)
