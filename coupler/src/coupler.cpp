@@ -24,6 +24,14 @@ using namespace coupling;
 using coupling::mpi::Link;
 
 namespace {
+/// User + system CPU time of this process so far [s].
+double process_cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
 
 // Long enough for the slowest participant's set-up (mesh, particles) before its Hello.
 constexpr double kHandshakeTimeout_s = 600.0;
@@ -149,6 +157,7 @@ class Run {
   SideTimes sph_times_, fe_times_;
   common::HistoryWriter history_;
   double start_wall_ = 0.0, loop_start_ = 0.0, last_progress_ = -1.0, last_log_ = -1.0;
+  double start_cpu_ = 0.0;  // process CPU time when start_wall_ was taken
   int last_logged_n_sub_ = -1, current_n_sub_ = 0;
   std::int64_t windows_ = 0, windows_relaxation_ = 0, n_sub_total_ = 0;
   int n_sub_min_ = 0, n_sub_max_ = 0;
@@ -158,6 +167,7 @@ class Run {
 
 void Run::handshake() {
   start_wall_ = MPI_Wtime();
+  start_cpu_ = process_cpu_seconds();
   double ignore = 0.0;
   const Hello sph = expect(sph_, fe_, MessageKind::hello, -1, decode_hello, kHandshakeTimeout_s, ignore);
   const Hello fe = expect(fe_, sph_, MessageKind::hello, -1, decode_hello, kHandshakeTimeout_s, ignore);
@@ -372,11 +382,11 @@ void Run::finish() {
                 {"max", n_sub_max_},
                 {"total_fe_steps", n_sub_total_}};
   s["wall_time_s"] = now - start_wall_;
-  // CPU time of the coupler process: far below its wall time when it waits without spinning.
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  s["cpu_s"] = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-               1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  // CPU time of the coupler over wall_time_s (the same interval): far below it when the coupler waits
+  // without spinning. The process's start-up (MPI_Init, ~0.1 s of CPU) is in cpu_total_s only.
+  const double cpu_now = process_cpu_seconds();
+  s["cpu_s"] = cpu_now - start_cpu_;
+  s["cpu_total_s"] = cpu_now;
   s["wall"] = {
       {"sph", {{"compute_s", sph_times_.compute_s}, {"wait_s", sph_times_.wait_s}}},
       {"fe", {{"compute_s", fe_times_.compute_s}, {"wait_s", fe_times_.wait_s}}},
