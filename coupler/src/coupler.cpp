@@ -32,7 +32,6 @@ double process_cpu_seconds() {
          1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
-
 // Long enough for the slowest participant's set-up (mesh, particles) before its Hello.
 constexpr double kHandshakeTimeout_s = 600.0;
 
