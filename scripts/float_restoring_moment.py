@@ -135,7 +135,7 @@ def case_copy(dp, theta):
     return s
 
 
-def waterline_breakdown(run_dir):
+def waterline_breakdown(run_dir, dp_run):
     """From the relaxed states: the fluid's hydrostatic level (the zero of a linear fit of the particle
     pressure against height, deep and away from the body), the node pressures p = -f.n / ds along the
     surface, and the hydrostatic pressure at that level on the nodes as they stand (for the plot: the
@@ -153,7 +153,6 @@ def waterline_breakdown(run_dir):
     slope, intercept = np.polyfit(px[away, 1], p[away], 1)
     level = -intercept / slope
     # the free surface's own departure from hydrostatic, away from the body: the top particle layer
-    dp_run = float(re.search(r"dp_([0-9.eE+-]+)_theta", os.path.basename(run_dir)).group(1))
     top = fluid & (np.abs(px[:, 0] - cg[0]) > 1.5 * side) & (level - px[:, 1] < dp_run)
     top_excess = float(np.mean(p[top] - rho * g * (level - px[top, 1]))) / (rho * g * dp_run)
     ds = 0.5 * np.linalg.norm(np.roll(x, -1, 0) - np.roll(x, 1, 0), axis=1)
@@ -195,7 +194,7 @@ for dp in spacings:
                 sys.exit(f"{label}: the run failed (exit {rc}); see {d}")
         m, sd = relaxed_moment(os.path.join(d, "fe", "history.csv"))
         wall = json.load(open(os.path.join(d, "summary.json"))).get("wall_s", float("nan"))
-        wb = waterline_breakdown(d)
+        wb = waterline_breakdown(d, dp)
         breakdowns[(dp, theta)] = wb
         results.append({"dp_m": dp, "theta_deg": theta, "moment_sph_Nm": m, "moment_sph_std_Nm": sd,
                         "moment_archimedes_Nm": archimedes_moment(theta),

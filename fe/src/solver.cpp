@@ -26,11 +26,6 @@ SolverFailure::SolverFailure(const std::string& what_kind, long long id_, double
       reason(reason_) {}
 
 namespace {
-template <int D>
-Real cross2(const Vec<D>& a, const Vec<D>& b) {
-  return a[0] * b[1] - a[1] * b[0];
-}
-
 /// Sums over [0, n) that do not depend on the number of threads: body(i, acc) adds item i into the K
 /// accumulators of its chunk; the chunks are kSumChunk items (a constant, not the thread count) summed in
 /// item order, then the chunk sums are added in chunk order. One chunk (n <= kSumChunk) is the plain serial
@@ -439,13 +434,8 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
       const V fe = m.f_ext[n], fi = m.f_ext[n] - m.f_int[n];
       f_ext += fe;
       f += fi;
-      if constexpr (D == 2) {
-        tau_ext[0] += cross2<2>(r, fe);
-        tau[0] += cross2<2>(r, fi);
-      } else {
-        tau_ext += r.cross(fe);
-        tau += r.cross(fi);
-      }
+      tau_ext += RigidBody<D>::moment(r, fe);
+      tau += RigidBody<D>::moment(r, fi);
       w_if += m.f_interface[n].dot(m.v[n]) * dt_avg;  // slaved-node velocity at n-1/2 (rigid motion)
     }
     const unsigned fx = b.fixed_always | (relaxing ? b.fixed_relaxation : 0u);

@@ -73,14 +73,10 @@ double Probe<D>::sample(const Solver<D>& solver) const {
     // The coupling partner's force on the body and its moment about the centre of mass: with the body
     // held (a relaxation constraint) this is the fluid's restoring moment at the held attitude.
     Vec<D> force = Vec<D>::Zero();
-    Eigen::Matrix<Real, D == 2 ? 1 : 3, 1> moment = decltype(moment)::Zero();
+    auto moment = RigidBody<D>::W::Zero().eval();
     for (int n : b.nodes) {
-      const Vec<D> r = m.x[n] - b.x_cg, f = m.f_interface[n];
-      force += f;
-      if constexpr (D == 2)
-        moment[0] += r[0] * f[1] - r[1] * f[0];
-      else
-        moment += r.cross(f);
+      force += m.f_interface[n];
+      moment += RigidBody<D>::moment(m.x[n] - b.x_cg, m.f_interface[n]);
     }
     return q == "interface_force" ? component(force, spec_.component) : component(moment, spec_.component);
   }

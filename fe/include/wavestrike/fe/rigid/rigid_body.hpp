@@ -41,6 +41,13 @@ struct RigidBody {
   V force = V::Zero();
   W torque = W::Zero();
 
+  /// Moment about the centre of mass of a force f applied at r from it: r x f (2D: its z component).
+  static W moment(const V& r, const V& f) {
+    if constexpr (D == 2)
+      return W(r[0] * f[1] - r[1] * f[0]);
+    else
+      return r.cross(f);
+  }
   /// Spatial angular velocity from the spatial angular momentum at the current orientation.
   W angular_velocity() const;
   /// Rotation matrix body -> space (2D: 2x2).
