@@ -19,6 +19,7 @@
 #include "wavestrike/sph/particle_frame.hpp"
 #include "wavestrike/sph/restart_io.hpp"
 #include "wavestrike/sph/solver.hpp"
+#include "wavestrike/sph/thread_tuner.hpp"
 
 namespace wavestrike::sph {
 
@@ -77,6 +78,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   }
 
   const double wall_start = common::wall_seconds();
+  ThreadTuner tuner(omp_get_max_threads(), opt.threads_min > 0 ? opt.threads_min : omp_get_max_threads());
   Phase phase = setup.relaxation_ticks > 0 && !opt.restart ? Phase::relaxation : Phase::transient;
   if (root && phase == Phase::relaxation) solver->set_damping(c.relaxation.damping);
   if (root && opt.restart && setup.relaxation_ticks == 0 &&
@@ -126,6 +128,19 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     if (st->phase != phase) {  // relaxation ended: the fluid starts the transient at rest, at t = 0
       phase = st->phase;
       if (root) solver->reset_after_relaxation();
+      tuner.remeasure();
+    }
+    if (root) {
+      const bool was_tuning = tuner.tuning();
+      const int threads = tuner.on_window(common::wall_seconds());
+      if (threads != omp_get_max_threads()) omp_set_num_threads(threads);
+      if (was_tuning && !tuner.tuning()) {
+        std::string timed;
+        for (auto it = tuner.trials().end() - std::min<std::ptrdiff_t>(tuner.trials().size(), 2); it != tuner.trials().end(); ++it)
+          timed += fmt::format("{}{} threads {:.3g} ms/window", timed.empty() ? "" : ", ", it->threads,
+                               1e3 * it->seconds_per_window);
+        spdlog::info("SPH threads: {} ({})", threads, timed);
+      }
     }
     std::fill(forces.begin(), forces.end(), 0.0);
     double dt_sph = 1e30;
@@ -193,6 +208,12 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     s["coupled"] = true;
     s["dimension"] = D;
     s["threads"] = omp_get_max_threads();
+    if (!tuner.trials().empty()) {
+      nlohmann::json trials = nlohmann::json::array();
+      for (const auto& t : tuner.trials())
+        trials.push_back({{"threads", t.threads}, {"windows", t.windows}, {"ms_per_window", 1e3 * t.seconds_per_window}});
+      s["thread_trials"] = trials;
+    }
     s["particles"] = solver->particles().size();
     s["fluid_particles"] = solver->fluid_count();
     s["interface_nodes"] = nn;

@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", opt.out_dir, "output folder (summary.json, history.csv, particles.h5/.xdmf, restart.h5)");
   app.add_option("--threads", opt.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::Range(1, 1024));
+  app.add_option("--threads-min", opt.threads_min,
+                 "coupled runs: the fewest threads to try; the SPH times its first windows at each count from "
+                 "--threads down to this and keeps the fastest (the launcher sets it)")
+      ->check(CLI::Range(1, 1024));
   app.add_option("--restart", restart, "start from this restart file (e.g. OUT/restart.h5 or OUT/relaxed.h5)");
   app.add_flag("--check", opt.check_only, "validate the case, print what would run, and exit");
   app.add_flag("--no-plots", no_plots, "do not render PNG plots");

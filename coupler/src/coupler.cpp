@@ -5,6 +5,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -161,6 +162,16 @@ class Run {
   std::int64_t windows_ = 0, windows_relaxation_ = 0, n_sub_total_ = 0;
   int n_sub_min_ = 0, n_sub_max_ = 0;
   double work_structure_ = 0.0, work_fluid_ = 0.0;
+  // The critical path of the job: per window, the longer of the two participants' compute times (they
+  // run side by side). What the loop's wall time has beyond it is the coupling overhead: messages, the
+  // coupler's own work, and the time a sleeping process takes to wake (DESIGN.md, "Waiting must not
+  // burn a core"). compute_s as each side reports it is cumulative: marks hold the last pairing.
+  double critical_compute_s_ = 0.0, sph_compute_mark_ = 0.0, fe_compute_mark_ = 0.0;
+  void add_critical_compute(double sph_compute_s, double fe_compute_s) {
+    critical_compute_s_ += std::max(sph_compute_s - sph_compute_mark_, fe_compute_s - fe_compute_mark_);
+    sph_compute_mark_ = sph_compute_s;
+    fe_compute_mark_ = fe_compute_s;
+  }
   bool fluid_work_known_ = true;
 };
 
@@ -295,6 +306,7 @@ void Run::loop() {
     if (!(std::isfinite(ff.dt_sph) && ff.dt_sph > 0.0)) fail(fmt::format("sph proposed dt_sph = {}", ff.dt_sph));
     sph_times_.compute_s = ff.compute_s;
     sph_times_.wait_s = ff.wait_s;
+    add_critical_compute(ff.compute_s, st.compute_s);
     if (have_row) {
       row.work_fluid = ff.work_previous;
       write_row(row);
@@ -345,6 +357,7 @@ void Run::loop() {
   sph_times_.wait_s = bye_sph.wait_s;
   fe_times_.compute_s = bye_fe.compute_s;
   fe_times_.wait_s = bye_fe.wait_s;
+  add_critical_compute(bye_sph.compute_s, bye_fe.compute_s);
   if (have_row) {
     row.work_fluid = bye_sph.work_last;
     write_row(row);
@@ -395,7 +408,10 @@ void Run::finish() {
         {"wait_for_fe_s", fe_times_.coupler_wait_s},
         {"work_s", loop_wall - coupler_wait},
         {"work_per_window_us", windows_ ? 1e6 * (loop_wall - coupler_wait) / static_cast<double>(windows_) : 0.0},
-        {"wall_per_window_us", windows_ ? 1e6 * loop_wall / static_cast<double>(windows_) : 0.0}}}};
+        {"wall_per_window_us", windows_ ? 1e6 * loop_wall / static_cast<double>(windows_) : 0.0}}},
+      {"critical_compute_s", critical_compute_s_}};
+  // Share of the coupled loop's wall time in which neither participant computed on the critical path.
+  s["coupling_overhead_fraction"] = loop_wall > 0 ? std::max(0.0, loop_wall - critical_compute_s_) / loop_wall : 0.0;
   s["energy"] = {{"work_structure_J", work_structure_},
                  {"work_fluid_J", fluid_work_known_ ? nlohmann::json(work_fluid_) : nlohmann::json(nullptr)},
                  {"note", "work of the contact forces on the interface nodes (from the forces held over each window "

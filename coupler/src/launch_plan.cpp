@@ -1,12 +1,16 @@
 #include "wavestrike/coupler/launch_plan.hpp"
 
 #include <fmt/format.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <cmath>
+#include <fstream>
 #include <regex>
+#include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "wavestrike/coupler/backends.hpp"
 
@@ -44,19 +48,35 @@ std::string LaunchPlan::command_line() const {
 
 LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   if (o.sph_ranks < 1) throw std::invalid_argument("--sph-ranks must be >= 1");
+  const bool real_sph = o.sph_program == LaunchOptions{}.sph_program;
+  if (o.sph_ranks > 1 && real_sph)
+    throw std::invalid_argument(fmt::format(
+        "--sph-ranks {}: wavestrike-sph is not yet decomposed over MPI ranks (it is OpenMP-parallel within one "
+        "rank; extra ranks would only repeat rank 0's work or sit idle). Run with --sph-ranks 1 (the default): "
+        "its threads use the machine's cores (--cores)",
+        o.sph_ranks));
   LaunchPlan p;
   p.coupled = c.coupled();
   p.sph_ranks = o.sph_ranks;
   const int cores = std::max(1, o.cores);
+  const int slots = o.slots > 0 ? o.slots : cores;
   const std::string sph = program_path(o.bin_dir, o.sph_program);
   const std::string case_file = c.file;
+  if (cores > slots)
+    p.warnings.push_back(fmt::format("--cores {} is more than the {} core{} of this machine: the job is oversubscribed "
+                                     "and its threads share cores",
+                                     cores, slots, slots > 1 ? "s" : ""));
 
-  // Threads: the processes that compute must fit the cores. The coupler mostly sleeps in its waits
-  // and the FE back end is one thread, so SPH gets what is left, shared by its ranks.
-  const int busy_others = p.coupled ? 1 : 0;
-  p.sph_threads = std::max(1, (cores - busy_others) / o.sph_ranks);
+  // Threads: the SPH takes every core. The coupler sleeps in its waits, and the FE back end's sub-steps
+  // run while the SPH steps: when they are light (a rigid body: microseconds per window) a core kept
+  // for the FE would idle, and the SPH on 1 of 2 cores runs at half speed; when they are heavy (a beam
+  // at n_sub ~ 100) an SPH thread that shares the FE's core holds up every parallel loop of its team.
+  // So the SPH may drop to one thread fewer per rank (--threads-min), and measures both over its first
+  // windows, keeping the faster (sph/coupled_run.cpp); its results do not depend on the thread count.
+  p.sph_threads = std::max(1, cores / o.sph_ranks);
+  p.sph_threads_min = p.coupled ? std::max(1, (cores - 1) / o.sph_ranks) : p.sph_threads;
   const int ranks = o.sph_ranks + (p.coupled ? 2 : 0);
-  p.oversubscribe = ranks > cores;
+  p.oversubscribe = ranks > slots;
   const std::string omp = "OMP_NUM_THREADS=" + std::to_string(p.sph_threads);
   // glibc returns freed blocks above its mmap/trim thresholds to the kernel, so a program that frees
   // and reallocates multi-MB arrays every window (interface messages, particle arrays) pays the page
@@ -99,7 +119,7 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   const std::string coupler = program_path(o.bin_dir, "wavestrike-coupler");
   const std::string fe = program_path(o.bin_dir, backend->program);
   p.programs = {coupler, sph, fe};
-  if (o.sph_program == LaunchOptions{}.sph_program) p.preflight.push_back(sph);
+  if (real_sph) p.preflight.push_back(sph);
   if (backend->has_check) p.preflight.push_back(fe);
   p.coupler_out = o.out_dir + "/coupler";
   p.sph_out = o.out_dir + "/sph";
@@ -110,6 +130,8 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
       {"-np", std::to_string(o.sph_ranks), "env", omp, keep_mmap, keep_trim, sph, case_file, "--out", p.sph_out},
       {"-np", "1", "env", "OMP_NUM_THREADS=1", keep_mmap, keep_trim, fe, case_file, "--out", p.fe_out},
   };
+  if (real_sph && p.sph_threads_min < p.sph_threads)
+    contexts[1].insert(contexts[1].end(), {"--threads-min", std::to_string(p.sph_threads_min)});
   if (!o.restart_dir.empty()) {
     for (const char* role : {"sph", "fe"}) {
       const std::string f = o.restart_dir + "/" + role + "/relaxed.h5";
@@ -127,6 +149,42 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
     p.argv.insert(p.argv.end(), contexts[i].begin(), contexts[i].end());
   }
   return p;
+}
+
+int machine_slots() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  const bool have_mask = sched_getaffinity(0, sizeof allowed, &allowed) == 0;
+  std::ifstream in("/proc/cpuinfo");
+  std::set<std::pair<int, int>> cores;  // (physical id, core id)
+  int processor = -1, physical = 0;
+  std::string line;
+  auto key_value = [](const std::string& l, const char* key, int& value) {
+    if (l.rfind(key, 0) != 0) return false;
+    const auto colon = l.find(':');
+    if (colon == std::string::npos) return false;
+    try {
+      value = std::stoi(l.substr(colon + 1));
+    } catch (const std::exception&) {
+      return false;
+    }
+    return true;
+  };
+  while (std::getline(in, line)) {
+    int v = 0;
+    if (key_value(line, "processor", v)) {
+      processor = v;
+      physical = 0;
+    } else if (key_value(line, "physical id", v)) {
+      physical = v;
+    } else if (key_value(line, "core id", v) && processor >= 0 &&
+               (!have_mask || (processor < CPU_SETSIZE && CPU_ISSET(processor, &allowed)))) {
+      cores.emplace(physical, v);
+    }
+  }
+  if (!cores.empty()) return static_cast<int>(cores.size());
+  if (have_mask) return std::max(1, CPU_COUNT(&allowed));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 std::string annotate_ranks(const std::string& line, const LaunchPlan& plan) {

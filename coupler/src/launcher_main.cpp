@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -162,11 +163,12 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "run a case: coupled (the case has `structure:`) or fluid-only");
   coupler::LaunchOptions o;
   bool dry_run = false;
-  o.cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.slots = coupler::machine_slots();
+  o.cores = o.slots;
   run_cmd->add_option("case", o.case_file, "case file (YAML)")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("--out", o.out_dir, "output folder")->required();
   run_cmd->add_option("--sph-ranks", o.sph_ranks, "MPI ranks of wavestrike-sph")->check(CLI::PositiveNumber);
-  run_cmd->add_option("--cores", o.cores, "cores the job may use (default: all of this machine)")
+  run_cmd->add_option("--cores", o.cores, "cores the job may use (default: every core of this machine, as mpirun counts them)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_option("--timeout", o.timeout_s, "hard wall-clock limit of the job in seconds (mpirun --timeout; 0: none)")
       ->check(CLI::NonNegativeNumber);
@@ -197,13 +199,17 @@ int main(int argc, char** argv) {
     std::printf("%s\n", plan.command_line().c_str());
     return 0;
   }
+  for (const auto& w : plan.warnings) std::fprintf(stderr, "wavestrike: warning: %s\n", w.c_str());
   if (!preflight(plan, o.case_file)) return common::kExitBadInput;
   try {
     common::make_output_dir(o.out_dir);
-    std::fprintf(stderr, "wavestrike: %s: %s, %d sph rank%s x %d thread%s%s\n", c.name.c_str(),
+    std::fprintf(stderr, "wavestrike: %s: %s, %d sph rank%s x %d thread%s%s on %d core%s%s\n", c.name.c_str(),
                  plan.coupled ? ("coupled with back end '" + c.backend + "'").c_str() : "fluid only", o.sph_ranks,
                  o.sph_ranks > 1 ? "s" : "", plan.sph_threads, plan.sph_threads > 1 ? "s" : "",
-                 plan.oversubscribe ? ", oversubscribed" : "");
+                 plan.sph_threads_min < plan.sph_threads
+                     ? fmt::format(" (or {}, whichever runs faster)", plan.sph_threads_min).c_str()
+                     : "",
+                 o.cores, o.cores > 1 ? "s" : "", plan.oversubscribe ? ", oversubscribed" : "");
     return run(c, plan);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wavestrike: %s\n", e.what());

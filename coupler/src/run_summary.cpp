@@ -36,6 +36,8 @@ nlohmann::json combine_summaries(const CouplingCase& c, const LaunchPlan& plan, 
   j["backend"] = c.backend;
   j["sph_ranks"] = plan.sph_ranks;
   j["sph_threads"] = plan.sph_threads;
+  // The count the SPH kept after timing its first windows (sph/summary.json), where it chose.
+  j["sph_threads_used"] = at_or_null(sph, "threads");
   j["command"] = plan.command_line();
   j["wall_time_s"] = wall_s;
   j["t_end"] = at_or_null(coupler, "t_end");
@@ -54,6 +56,9 @@ nlohmann::json combine_summaries(const CouplingCase& c, const LaunchPlan& plan, 
   const nlohmann::json cw = at_or_null(wall, "coupler");
   if (cw.is_object() && cw.contains("wait_for_sph_s") && cw.contains("wait_for_fe_s"))
     j["wall"]["coupler_wait_s"] = cw["wait_for_sph_s"].get<double>() + cw["wait_for_fe_s"].get<double>();
+  j["coupling_overhead_fraction"] = at_or_null(coupler, "coupling_overhead_fraction");
+  j["wall"]["critical_compute_s"] = at_or_null(wall, "critical_compute_s");
+  j["wall"]["coupler_loop_s"] = at_or_null(at_or_null(wall, "coupler"), "loop_s");
   j["energy"] = at_or_null(coupler, "energy");
   j["metrics"] = {{"sph", at_or_null(sph, "metrics")}, {"fe", at_or_null(fe, "metrics")}};
   j["participants"] = {{"coupler", at_or_null(coupler, "status")}, {"sph", at_or_null(sph, "status")}, {"fe", at_or_null(fe, "status")}};

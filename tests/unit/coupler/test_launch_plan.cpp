@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/coupler/backends.hpp"
@@ -32,30 +33,77 @@ bool has(const std::vector<std::string>& v, const std::string& s) { return std::
 }  // namespace
 
 TEST(LaunchPlan, CoupledCaseIsOneMpmdLine) {
-  LaunchOptions o = options(2, 8);
+  LaunchOptions o = options(1, 8);
   o.as_root = true;
   const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), o);
   EXPECT_TRUE(p.coupled);
   EXPECT_EQ(p.command_line(),
             "mpirun --allow-run-as-root --timeout 600 --mca mpi_yield_when_idle 1 "
             "-np 1 env MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-coupler cases/slam/case.yaml --out out/coupler : "
-            "-np 2 env OMP_NUM_THREADS=3 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out/sph : "
+            "-np 1 env OMP_NUM_THREADS=8 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out/sph --threads-min 7 : "
             "-np 1 env OMP_NUM_THREADS=1 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-fe cases/slam/case.yaml --out out/fe");
-  EXPECT_EQ(p.sph_threads, 3);  // (8 cores - 1 for FE) / 2 ranks
+  // The SPH takes every core, and may drop to one fewer where the FE's sub-steps compete for it.
+  EXPECT_EQ(p.sph_threads, 8);
+  EXPECT_EQ(p.sph_threads_min, 7);
   EXPECT_FALSE(p.oversubscribe);
+  EXPECT_TRUE(p.warnings.empty());
+}
+
+TEST(LaunchPlan, SeveralSphRanksKeepTheRankLayout) {
+  LaunchOptions o = options(2, 8);
+  o.sph_program = "wavestrike-fake-sph";  // the client's multi-rank path is tested with the fake SPH
+  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), o);
+  EXPECT_EQ(p.sph_threads, 4);
+  EXPECT_FALSE(has(p.argv, "--threads-min"));  // only wavestrike-sph takes it
   EXPECT_EQ(p.role_of_rank(0), "coupler");
   EXPECT_EQ(p.role_of_rank(1), "sph");
   EXPECT_EQ(p.role_of_rank(2), "sph");
   EXPECT_EQ(p.role_of_rank(3), "fe");
 }
 
-TEST(LaunchPlan, TwoCoresOversubscribeWithOneSphThread) {
+TEST(LaunchPlan, TwoCoresOversubscribeAndTheSphMayUseBoth) {
   const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fake}\n"), options(1, 2));
-  EXPECT_TRUE(p.oversubscribe);
+  EXPECT_TRUE(p.oversubscribe);  // coupler + SPH + FE: 3 ranks on 2 slots
   EXPECT_TRUE(has(p.argv, "--oversubscribe"));
   EXPECT_FALSE(has(p.argv, "--allow-run-as-root"));
-  EXPECT_EQ(p.sph_threads, 1);
+  EXPECT_EQ(p.sph_threads, 2);
+  EXPECT_EQ(p.sph_threads_min, 1);
+  EXPECT_TRUE(has(p.argv, "--threads-min"));
   EXPECT_TRUE(has(p.argv, "/opt/ws/bin/wavestrike-fake-fe"));  // backend fake -> its program
+}
+
+TEST(LaunchPlan, OversubscribeIsDecidedFromTheMachineSlotsNotFromCores) {
+  // `wavestrike run --cores 3` on a 2-core machine: mpirun has 2 slots for 3 ranks.
+  LaunchOptions o = options(1, 3);
+  o.slots = 2;
+  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), o);
+  EXPECT_TRUE(p.oversubscribe);
+  EXPECT_TRUE(has(p.argv, "--oversubscribe"));
+  EXPECT_EQ(p.sph_threads, 3);
+  ASSERT_EQ(p.warnings.size(), 1u);
+  EXPECT_NE(p.warnings[0].find("--cores 3 is more than the 2 cores"), std::string::npos) << p.warnings[0];
+  // Enough slots: no --oversubscribe, whatever --cores says.
+  o.cores = 2;
+  o.slots = 16;
+  EXPECT_FALSE(plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), o).oversubscribe);
+}
+
+TEST(LaunchPlan, RealSphRefusesSeveralRanksUntilItIsDecomposed) {
+  for (const char* yaml : {"time: {end: 1}\nstructure: {backend: fe}\n", "time: {end: 1}\nsph: {dp: 0.01}\n"}) {
+    try {
+      plan_launch(parse(yaml), options(2, 4));
+      FAIL() << "--sph-ranks 2 with wavestrike-sph was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--sph-ranks 2: wavestrike-sph is not yet decomposed"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(LaunchPlan, MachineSlotsAreThePhysicalCoresThisProcessMayUse) {
+  const int slots = machine_slots();
+  EXPECT_GE(slots, 1);
+  EXPECT_LE(slots, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 }
 
 TEST(LaunchPlan, EveryBackendMapsToItsProgram) {
@@ -71,10 +119,13 @@ TEST(LaunchPlan, FluidOnlyCaseRunsSphAlone) {
   LaunchPlan p = plan_launch(c, options(1, 4));
   EXPECT_FALSE(p.coupled);
   EXPECT_EQ(p.command_line(), "env OMP_NUM_THREADS=4 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 /opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out");
-  p = plan_launch(c, options(2, 4));
+  EXPECT_EQ(p.sph_threads_min, 4);  // no FE to leave a core to
+  LaunchOptions two = options(2, 4);
+  two.sph_program = "wavestrike-fake-sph";
+  p = plan_launch(c, two);
   EXPECT_EQ(p.command_line(),
             "mpirun --timeout 600 --mca mpi_yield_when_idle 1 -np 2 env OMP_NUM_THREADS=2 MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 "
-            "/opt/ws/bin/wavestrike-sph cases/slam/case.yaml --out out");
+            "/opt/ws/bin/wavestrike-fake-sph cases/slam/case.yaml --out out");
   EXPECT_EQ(p.role_of_rank(1), "sph");
 }
 
@@ -89,7 +140,9 @@ TEST(LaunchPlan, SphProgramMayBeAPathAndArgumentsAreQuoted) {
 }
 
 TEST(LaunchPlan, MpirunRankMessagesGetTheirRole) {
-  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), options(2, 4));
+  LaunchOptions o = options(2, 4);
+  o.sph_program = "wavestrike-fake-sph";
+  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), o);
   EXPECT_EQ(annotate_ranks("mpirun noticed that process rank 3 with PID 0 on node vm exited on signal 9 (Killed).", p),
             "mpirun noticed that process rank 3 with PID 0 on node vm exited on signal 9 (Killed). [rank 3 = fe]");
   EXPECT_EQ(annotate_ranks("MPI_ABORT was invoked on rank 1 in communicator MPI_COMM_WORLD", p),

@@ -16,6 +16,9 @@ struct LaunchOptions {
   std::string bin_dir;                      ///< where the programs are (the launcher's own folder)
   int sph_ranks = 1;
   int cores = 1;                            ///< cores for the whole job
+  /// MPI slots on this machine (what mpirun allocates without a hostfile: one per physical core in the
+  /// process's CPU set, machine_slots()); 0: the same as `cores`. `--oversubscribe` is decided from it.
+  int slots = 0;
   double timeout_s = 86400.0;               ///< mpirun --timeout; 0: none
   std::string sph_program = "wavestrike-sph";  ///< a name in bin_dir, or a path
   std::string mpiexec = "mpirun";
@@ -30,11 +33,15 @@ struct LaunchPlan {
   bool coupled = false;
   bool restarted = false;         ///< from an earlier job's relaxed state (LaunchOptions::restart_dir)
   int sph_threads = 1;            ///< OMP_NUM_THREADS of each SPH rank
+  /// Coupled: the SPH may run with fewer threads than sph_threads, down to this many, when the FE back
+  /// end's sub-steps compete for a core (it measures both settings over its first windows; --threads-min).
+  int sph_threads_min = 1;
   bool oversubscribe = false;
   std::vector<std::string> programs;  ///< every program the command runs (to check they exist)
   /// Programs that validate the case with `--check` before the job starts (bad input: exit 2, nothing run)
   std::vector<std::string> preflight;
   std::string sph_out, fe_out, coupler_out;
+  std::vector<std::string> warnings;  ///< said to the user before the job starts
 
   /// Role of MPI_COMM_WORLD rank r: "coupler", "sph" or "fe".
   std::string role_of_rank(int r) const;
@@ -43,7 +50,12 @@ struct LaunchPlan {
   std::string command_line() const;
 };
 
+/// Throws std::invalid_argument for options that cannot run (naming the option and why).
 LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o);
+
+/// The slots mpirun allocates on this machine: physical cores (distinct physical id / core id pairs of
+/// /proc/cpuinfo) among the CPUs this process may run on; the logical CPU count where that is unknown.
+int machine_slots();
 
 /// mpirun names failed processes by world rank only ("process rank 3 ... exited on signal 9"): the
 /// line with the role added ("... [rank 3 = fe]"), or the line unchanged when it names no rank.

@@ -12,6 +12,9 @@ namespace wavestrike::sph {
 struct RunOptions {
   std::string out_dir;
   int threads = 0;                     ///< 0: OpenMP default
+  /// Coupled runs: the SPH may use fewer threads, down to this many, where that runs the job faster
+  /// (ThreadTuner, thread_tuner.hpp); 0: always `threads`.
+  int threads_min = 0;
   std::optional<std::string> restart;  ///< start from this restart file
   bool check_only = false;             ///< validate and print what would run
   bool plots = true;                   ///< render PNG plots at the end (needs /usr/bin/python3 + matplotlib)
