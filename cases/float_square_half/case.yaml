@@ -2,6 +2,7 @@
 # relaxation with rotation prevented, then released: it rotates and settles at 45 degrees. See README.md.
 name: float_square_half
 dimension: 2
+gravity: [0, -9.81]       # shared by the fluid and the structure
 time:
   end: 40.0
   output_interval: 0.02
@@ -9,7 +10,6 @@ time:
 fluid:
   density: 1000
   sound_speed: 24.3        # 10 sqrt(2 g H), H = 0.3 m
-  gravity: [0, -9.81]
 numerics:
   particle_spacing: 0.005  # a / 20
 geometry:
@@ -34,9 +34,7 @@ contact:
 structure:
   backend: fe
   case: float_square_half_structure
-  dimension: 2
-  time: {end: 40.0, output_interval: 0.02, max_step: 1.0e-4}
-  gravity: [0, -9.81]
+  time: {max_step: 1.0e-4}    # dimension, gravity, time.end and output_interval from the top
   parts:
     - name: float
       type: rigid

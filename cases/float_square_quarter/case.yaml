@@ -3,6 +3,7 @@
 # with a face at 26.57 deg from the horizontal, i.e. 63.4 deg = arctan 2 from the other face. See README.md.
 name: float_square_quarter
 dimension: 2
+gravity: [0, -9.81]       # shared by the fluid and the structure
 time:
   end: 40.0
   output_interval: 0.02
@@ -10,7 +11,6 @@ time:
 fluid:
   density: 1000
   sound_speed: 24.3        # 10 sqrt(2 g H), H = 0.3 m
-  gravity: [0, -9.81]
 numerics:
   particle_spacing: 0.005  # a / 20
 geometry:
@@ -38,9 +38,7 @@ contact:
 structure:
   backend: fe
   case: float_square_quarter_structure
-  dimension: 2
-  time: {end: 40.0, output_interval: 0.02, max_step: 1.0e-4}
-  gravity: [0, -9.81]
+  time: {max_step: 1.0e-4}    # dimension, gravity, time.end and output_interval from the top
   parts:
     - name: float
       type: rigid

@@ -3,6 +3,7 @@
 # the free surface. Particle spacing 0.025 m (one of three: dp_0.100, dp_0.050, dp_0.025). See README.md.
 name: rising_cylinder_dp_0.025
 dimension: 2
+gravity: [0, -9.81]       # shared by the fluid and the structure
 time:
   end: 3.0
   output_interval: 0.01
@@ -10,7 +11,6 @@ time:
 fluid:
   density: 1000
   sound_speed: 60.0        # > 10 x the peak flow speed; hydrostatic density change g H / c^2 = 1.9 %
-  gravity: [0, -9.81]
 numerics:
   particle_spacing: 0.025
 geometry:
@@ -37,9 +37,7 @@ contact:
 structure:
   backend: fe
   case: rising_cylinder_dp_0.025_structure
-  dimension: 2
-  time: {end: 3.0, output_interval: 0.01, max_step: 1.0e-4}
-  gravity: [0, -9.81]
+  time: {max_step: 1.0e-4}    # dimension, gravity, time.end and output_interval from the top
   parts:
     - name: cylinder
       type: rigid

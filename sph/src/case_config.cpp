@@ -178,7 +178,7 @@ const std::vector<std::string>& foreign_top_level_keys() {
 SphCase load_sph_case(const std::string& path) { return parse_sph_case(CaseNode::load_file(path)); }
 
 SphCase parse_sph_case(const CaseNode& root) {
-  std::vector<std::string> top{"name",  "dimension", "time",   "fluid",  "numerics",
+  std::vector<std::string> top{"name",  "dimension", "gravity", "time",   "fluid",  "numerics",
                                "geometry", "motions", "relaxation", "checks", "analysis", "contact"};
   for (const auto& k : foreign_top_level_keys()) top.push_back(k);
   root.allow_keys(top);
@@ -202,6 +202,7 @@ SphCase parse_sph_case(const CaseNode& root) {
   c.rho0 = fluid.real("density", Bounds::positive());
   c.c0 = fluid.real("sound_speed", Bounds::positive());
   c.gamma = fluid.real_or("gamma", 7.0, {1.0, 20.0, true, false});
+  fluid.inherit("gravity", root, "gravity");  // a coupled case writes gravity once, at the top
   c.gravity = vec3(fluid, "gravity", dim);
   c.alpha = fluid.real_or("artificial_viscosity", 0.02, Bounds::closed(0, 2));
   c.delta = fluid.real_or("density_diffusion", 0.1, Bounds::closed(0, 1));

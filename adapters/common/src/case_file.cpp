@@ -1,5 +1,7 @@
 #include "wavestrike/common/case_file.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -101,6 +103,59 @@ void CaseNode::fail(const std::string& key, const std::string& problem) const {
     if (n.IsDefined() && !n.Mark().is_null()) line_no = n.Mark().line + 1;
   }
   throw CaseError(file_, line_no, key_path(key), problem);
+}
+
+namespace {
+bool same_value(const YAML::Node& a, const YAML::Node& b) {
+  if (a.IsScalar() && b.IsScalar()) {
+    try {
+      return a.as<double>() == b.as<double>();
+    } catch (const YAML::Exception&) {
+      return a.Scalar() == b.Scalar();
+    }
+  }
+  if (a.IsSequence() && b.IsSequence()) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!same_value(a[i], b[i])) return false;
+    return true;
+  }
+  return false;
+}
+
+std::string flow(const YAML::Node& n) {
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+}  // namespace
+
+void CaseNode::inherit(const std::string& key, const CaseNode& from, const std::string& from_key) const {
+  if (!node_.IsMap()) fail_here("expected a mapping of keys");
+  if (!from.has(from_key)) return;
+  const YAML::Node shared = from.raw(from_key);
+  const YAML::Node own = raw(key);
+  if (!own.IsDefined() || own.IsNull()) {
+    YAML::Node target = node_;  // a handle on the same document
+    target[key] = shared;
+    return;
+  }
+  if (!same_value(own, shared)) {
+    const int from_line = shared.Mark().is_null() ? from.line() : shared.Mark().line + 1;
+    fail(key, fmt::format("{} differs from '{}' = {} at line {}: a key shared by the fluid and the structure is "
+                          "written once, at the top of the case (or repeated with the same value)",
+                          flow(own), from.key_path(from_key), flow(shared), from_line));
+  }
+}
+
+CaseNode CaseNode::map_or_empty(const std::string& key) const {
+  if (!node_.IsMap()) fail_here("expected a mapping of keys");
+  const YAML::Node n = raw(key);
+  if (!n.IsDefined() || n.IsNull()) {
+    YAML::Node target = node_;
+    target[key] = YAML::Node(YAML::NodeType::Map);
+  }
+  return map(key);
 }
 
 void CaseNode::fail_here(const std::string& problem) const {

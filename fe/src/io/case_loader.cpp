@@ -703,7 +703,21 @@ CaseSpec parse(const CaseNode& root, bool embedded = false) {
 
 CaseSpec load_case(const std::string& path) { return parse(CaseNode::load_file(path)); }
 CaseSpec load_structure_case(const std::string& path) {
-  return parse(CaseNode::load_file(path).map("structure"), /*embedded=*/true);
+  const CaseNode root = CaseNode::load_file(path);
+  const CaseNode structure = root.map("structure");
+  // The keys the fluid and the structure share are written once, at the top of a coupled case; the
+  // structure takes them from there, and a repeated one must agree (an error naming both lines).
+  structure.inherit("dimension", root, "dimension");
+  if (root.has("gravity"))
+    structure.inherit("gravity", root, "gravity");
+  else if (auto fluid = root.optional_map("fluid"))
+    structure.inherit("gravity", *fluid, "gravity");
+  if (auto time = root.optional_map("time")) {
+    const CaseNode own = structure.map_or_empty("time");
+    own.inherit("end", *time, "end");
+    own.inherit("output_interval", *time, "output_interval");
+  }
+  return parse(structure, /*embedded=*/true);
 }
 CaseSpec load_case_string(const std::string& text, const std::string& file) {
   return parse(CaseNode::load_string(text, file));

@@ -170,3 +170,45 @@ TEST(CaseFile, HashFileIsFnv1a) {
 }
 
 }  // namespace
+
+// Shared keys of a coupled case (dimension, gravity, time.end) are written once at the top; a section
+// takes them from there, and a repeated one must agree.
+TEST(CaseNodeShared, SectionInheritsAMissingKeyWithItsLine) {
+  const CaseNode root = CaseNode::load_string(
+      "dimension: 2\n"               // 1
+      "gravity: [0, -9.81]\n"        // 2
+      "time: {end: 0.5}\n"           // 3
+      "structure:\n"                 // 4
+      "  case: s\n",                 // 5
+      "c.yaml");
+  const CaseNode s = root.map("structure");
+  s.inherit("dimension", root, "dimension");
+  s.inherit("gravity", root, "gravity");
+  s.map_or_empty("time").inherit("end", root.map("time"), "end");
+  EXPECT_EQ(s.integer("dimension"), 2);
+  EXPECT_EQ(s.reals("gravity", 2)[1], -9.81);
+  EXPECT_EQ(s.map("time").real("end"), 0.5);
+  // An error about the inherited value names the line it was written on.
+  const CaseError e = catch_error([&] { s.integer("dimension", Bounds::closed(3, 3)); });
+  EXPECT_EQ(e.line(), 1);
+  s.inherit("nothing", root, "absent");  // nothing to inherit
+  EXPECT_FALSE(s.has("nothing"));
+}
+
+TEST(CaseNodeShared, ARepeatedKeyMustAgreeAndTheErrorNamesBothLines) {
+  const CaseNode root = CaseNode::load_string(
+      "dimension: 2\n"                  // 1
+      "gravity: [0, -9.81]\n"           // 2
+      "structure:\n"                    // 3
+      "  dimension: 2.0\n"              // 4: the same number
+      "  gravity: [0, -9.8]\n",         // 5: differs
+      "c.yaml");
+  const CaseNode s = root.map("structure");
+  EXPECT_NO_THROW(s.inherit("dimension", root, "dimension"));
+  const CaseError e = catch_error([&] { s.inherit("gravity", root, "gravity"); });
+  EXPECT_EQ(e.file(), "c.yaml");
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_EQ(e.key(), "structure.gravity");
+  const std::string what = e.what();
+  EXPECT_NE(what.find("[0, -9.8] differs from 'gravity' = [0, -9.81] at line 2"), std::string::npos) << what;
+}

@@ -107,6 +107,14 @@ class CaseNode {
   /// Error about this node itself.
   [[noreturn]] void fail_here(const std::string& problem) const;
 
+  /// A key shared by the sections of a coupled case (`dimension`, `gravity`, `time.end`), written once
+  /// at the top: where this mapping lacks `key` it takes `from.from_key` (errors about it then name the
+  /// line it was written on); where it has both and they differ (numbers compared as numbers, sequences
+  /// element by element), a CaseError names both keys and lines. Nothing happens when `from` lacks it.
+  void inherit(const std::string& key, const CaseNode& from, const std::string& from_key) const;
+  /// This mapping's child `key`, made an empty mapping first where it is missing (for inherit()).
+  CaseNode map_or_empty(const std::string& key) const;
+
   /// A path resolved relative to the directory of the case file.
   std::string resolve_path(const std::string& relative) const;
 
