@@ -2,6 +2,7 @@
 add_library(wavestrike_fe
   src/io/case_loader.cpp
   src/io/gmsh.cpp
+  src/io/history.cpp
   src/io/probes.cpp
   src/io/program.cpp
   src/materials/j2.cpp

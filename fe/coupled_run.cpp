@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <optional>
 
 #include "wavestrike/common/case_file.hpp"
@@ -13,6 +12,7 @@
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/coupling/participant.hpp"
 #include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/io/history.hpp"
 #include "wavestrike/fe/io/probes.hpp"
 #include "wavestrike/fe/solver.hpp"
 
@@ -41,8 +41,11 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     part.abort(std::string("FE set-up failed: ") + e.what());
   }
   Solver<D>& s = *solver;
-  // Angles in history.csv are from the case's initial orientation, also after a restart.
-  const double angle0 = s.model().bodies.empty() ? 0.0 : s.model().bodies[0].angle;
+  // The case's probes (history columns) and metrics, as in the stand-alone program, in the same layout;
+  // made before a restart is read, so that rotations count from the case's initial orientation.
+  std::vector<Probe<D>> probes;
+  for (const auto& ps : spec.probes) probes.emplace_back(ps, s);
+  const HistoryLayout<D> layout(s, probes, /*coupled=*/true);
   if (!restart.empty()) {
     // A transient from the relaxed state of an earlier job (wavestrike run --restart): the state at the
     // end of its relaxation, then what the uninterrupted job does when the relaxation ends.
@@ -65,15 +68,9 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
   part.initialize();
 
   const auto& model = s.model();
-  const bool has_body = !model.bodies.empty();
-  // The case's probes (history columns) and metrics, as in the stand-alone program.
-  std::vector<Probe<D>> probes;
-  for (const auto& ps : spec.probes) probes.emplace_back(ps, s);
-  std::vector<common::HistoryWriter::Column> cols{{"t", "s"}, {"phase", "0 relaxation 1 transient"}, {"x", "m"},
-                                                  {"y", "m"}, {"vx", "m/s"}, {"vy", "m/s"}, {"angle_deg", "deg"},
-                                                  {"interface_work", "J"}, {"n_sub", "-"}};
-  for (const auto& pr : probes) cols.push_back({pr.spec().name, pr.unit()});
-  common::HistoryWriter history(out_dir + "/history.csv", cols);
+  common::HistoryWriter history(out_dir + "/history.csv", layout.columns());
+  std::vector<double> probe_values(probes.size());
+  double max_balance_error = 0;
   std::vector<Series> series(probes.size());
   std::vector<double> relaxed(probes.size(), 0.0);
   coupling::Phase phase = part.setup().relaxation_ticks > 0 ? coupling::Phase::relaxation : coupling::Phase::transient;
@@ -102,19 +99,8 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     s.positions(pos);
     s.velocities(vel);
     if (w->write_output || w->ends_phase || w->ends_run) {
-      std::vector<double> row{s.time(), phase == coupling::Phase::relaxation ? 0.0 : 1.0, 0, 0, 0, 0, 0,
-                              s.interface_work(), static_cast<double>(w->n_sub)};
-      if (has_body) {
-        const auto& b = model.bodies[0];
-        row[2] = b.x_cg[0];
-        row[3] = b.x_cg[1];
-        row[4] = b.v_cg[0];
-        row[5] = b.v_cg[1];
-        row[6] = (b.angle - angle0) * 180.0 / std::numbers::pi;
-      }
       for (std::size_t k = 0; k < probes.size(); ++k) {
-        const double v = probes[k].sample(s);
-        row.push_back(v);
+        const double v = probe_values[k] = probes[k].sample(s);
         if (phase == coupling::Phase::relaxation) {
           relaxed[k] = v;
         } else {
@@ -122,7 +108,10 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
           series[k].value.push_back(v);
         }
       }
-      history.row(row);
+      if (phase == coupling::Phase::transient)
+        max_balance_error = std::max(max_balance_error, s.energies().balance_error());
+      history.row(layout.row(s, w->dt() / w->n_sub, probe_values, phase == coupling::Phase::relaxation ? 0.0 : 1.0,
+                             static_cast<double>(w->n_sub)));
     }
     if (w->write_restart) {
       s.write_restart(out_dir + "/restart.h5");
@@ -155,9 +144,12 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     for (const auto& m : metrics) pass = pass && m.pass;
     j["metrics"] = common::metrics_to_json(metrics);
     j["metrics_pass"] = pass;
-    if (has_body) {
-      j["final_angle_deg"] = (model.bodies[0].angle - angle0) * 180.0 / std::numbers::pi;
-    }
+    const auto& e = s.energies();
+    j["energies"] = {{"kinetic_J", e.kinetic}, {"internal_J", e.internal}, {"internal_elastic_J", e.elastic()},
+                     {"internal_plastic_J", e.plastic}, {"hourglass_J", e.hourglass},
+                     {"external_work_J", e.external_work}, {"interface_work_J", e.interface_work},
+                     {"damping_work_J", e.damping_work}, {"energy_balance_error", e.balance_error()},
+                     {"max_energy_balance_error_transient", max_balance_error}};
     common::write_text_atomic(out_dir + "/summary.json", j.dump(2) + "\n");
   }
   part.finalize();

@@ -15,6 +15,7 @@
 #include "wavestrike/common/logging.hpp"
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/common/sim_clock.hpp"
+#include "wavestrike/fe/io/history.hpp"
 #include "wavestrike/fe/io/probes.hpp"
 #include "wavestrike/fe/solver.hpp"
 
@@ -127,6 +128,8 @@ int run_case(const CaseSpec& spec, const Options& opt) {
   Solver<D> solver(spec);  // may throw CaseError (mesh-level references): nothing written yet
   std::vector<Probe<D>> probes;
   for (const auto& p : spec.probes) probes.emplace_back(p, solver);
+  // Made before a restart or a relaxation: rotations in history.csv count from the case's orientation.
+  const HistoryLayout<D> layout(solver, probes, /*coupled=*/false);
   if (opt.check) {
     std::cout << spec.file << ": ok (" << solver.model().nodes() << " nodes, " << solver.model().elements()
               << " elements, " << solver.model().bodies.size() << " rigid bodies, stable step "
@@ -210,25 +213,16 @@ int run_case(const CaseSpec& spec, const Options& opt) {
                    r.steps, r.pseudo_time);
     }
     // ---- transient ----
-    std::vector<common::HistoryWriter::Column> cols{
-        {"t", "s"},        {"step", "-"},         {"dt", "s"},
-        {"kinetic", "J"},  {"internal", "J"},     {"internal_elastic", "J"},
-        {"internal_plastic", "J"}, {"hourglass", "J"}, {"external_work", "J"},
-        {"interface_work", "J"}, {"damping_work", "J"}, {"energy_balance_error", "-"}};
-    for (const auto& p : probes) cols.push_back({p.spec().name, p.unit()});
-    common::HistoryWriter hist(dir + "/history.csv", cols);
+    common::HistoryWriter hist(dir + "/history.csv", layout.columns());
+    std::vector<double> probe_values(probes.size());
     auto output = [&](double dt) {
       const auto& e = solver.energies();
-      std::vector<double> row{solver.time(), double(solver.steps()), dt, e.kinetic, e.internal, e.elastic(),
-                              e.plastic, e.hourglass, e.external_work, e.interface_work, e.damping_work,
-                              e.balance_error()};
       for (std::size_t i = 0; i < probes.size(); ++i) {
-        const double v = probes[i].sample(solver);
-        row.push_back(v);
+        probe_values[i] = probes[i].sample(solver);
         series[i].t.push_back(solver.time());
-        series[i].value.push_back(v);
+        series[i].value.push_back(probe_values[i]);
       }
-      hist.row(row);
+      hist.row(layout.row(solver, dt, probe_values));
       max_balance_error = std::max(max_balance_error, e.balance_error());
       write_fields();
     };

@@ -125,8 +125,8 @@ TEST(RealSph, TransientFromTheRelaxedFilesMatchesTheUninterruptedJob) {
   const auto sa = wavestrike::common::CsvTable::read(dir + "/full/sph/history.csv");
   const auto sb = wavestrike::common::CsvTable::read(dir + "/restarted/sph/history.csv");
   ASSERT_DOUBLE_EQ(fa.column("t").back(), fb.column("t").back());
-  EXPECT_NEAR(fb.column("y").back(), fa.column("y").back(), 1e-12);
-  EXPECT_NEAR(fb.column("vy").back(), fa.column("vy").back(), 1e-9 * std::abs(fa.column("vy").back()));
+  EXPECT_NEAR(fb.column("float.y").back(), fa.column("float.y").back(), 1e-12);
+  EXPECT_NEAR(fb.column("float.vy").back(), fa.column("float.vy").back(), 1e-9 * std::abs(fa.column("float.vy").back()));
   EXPECT_NEAR(sb.column("kinetic_energy").back(), sa.column("kinetic_energy").back(),
               1e-9 * sa.column("kinetic_energy").back());
   // A missing relaxed state is bad input, before anything runs.
