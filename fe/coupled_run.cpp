@@ -48,10 +48,12 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
   const HistoryLayout<D> layout(s, probes, /*coupled=*/true);
   if (!restart.empty()) {
     // A transient from the relaxed state of an earlier job (wavestrike run --restart): the state at the
-    // end of its relaxation, then what the uninterrupted job does when the relaxation ends.
+    // end of its relaxation, then what the uninterrupted job does when the relaxation ends. Or the
+    // transient of an earlier job resumed from its periodic restart.h5 (wavestrike run --resume).
     try {
       s.read_restart(restart);
-      s.end_relaxation();
+      // A relaxed state (relaxed.h5) starts the transient; a transient one (restart.h5) goes on.
+      if (s.phase() == Phase::relaxation) s.end_relaxation();
     } catch (const std::exception& e) {
       part.abort(std::string("FE restart failed: ") + e.what());
     }
@@ -113,9 +115,11 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
       history.row(layout.row(s, w->dt() / w->n_sub, probe_values, phase == coupling::Phase::relaxation ? 0.0 : 1.0,
                              static_cast<double>(w->n_sub)));
     }
-    if (w->write_restart) {
+    // At the relaxation's end (relaxed.h5 too), periodically in the transient, and at the end: restart.h5
+    // is then a state the job can be resumed from (wavestrike run --resume).
+    if (w->write_restart || w->ends_run) {
       s.write_restart(out_dir + "/restart.h5");
-      if (phase == coupling::Phase::relaxation) s.write_restart(out_dir + "/relaxed.h5");
+      if (w->write_restart && phase == coupling::Phase::relaxation) s.write_restart(out_dir + "/relaxed.h5");
     }
   }
   if (part.rank() == 0) {

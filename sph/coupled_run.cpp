@@ -81,9 +81,18 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   ThreadTuner tuner(omp_get_max_threads(), opt.threads_min > 0 ? opt.threads_min : omp_get_max_threads());
   Phase phase = setup.relaxation_ticks > 0 && !opt.restart ? Phase::relaxation : Phase::transient;
   if (root && phase == Phase::relaxation) solver->set_damping(c.relaxation.damping);
-  if (root && opt.restart && setup.relaxation_ticks == 0 &&
-      common::RestartData::read(*opt.restart).text("phase") == "relaxed")
-    solver->reset_after_relaxation();  // what the uninterrupted job does when its relaxation ends
+  if (root && opt.restart && setup.relaxation_ticks == 0) {
+    solver->set_interface_nodes(nullptr);  // the nodes arrive with the first window: no contact before
+    if (common::RestartData::read(*opt.restart).text("phase") == "relaxed")
+      solver->reset_after_relaxation();  // what the uninterrupted job does when its relaxation ends
+    else
+      // A resumed transient: the stored accelerations hold the contact of the nodes of the last window's
+      // start, which update_contact() cannot take out (it knows only what it added itself), and the cell
+      // list is not built. Computing the rates again from the restored state gives the same fluid rates
+      // (the particles are stored in cell order, so the sort keeps it) with the contact bookkeeping.
+      solver->refresh_rates();
+    solver->set_interface_nodes(&nodes);
+  }
   double work_previous = 0, work_total = 0;
   long long windows = 0;
   double particle_steps = 0;
@@ -183,9 +192,11 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     ++windows;
     particle_steps += solver->particles().size();
     if (w.write_output) fields->write(particle_frame(*solver));
-    if (w.write_restart) {
+    if (w.write_restart && phase == Phase::relaxation) {
       write_restart<D>(*solver, opt.out_dir + "/relaxed.h5", "relaxed");
       write_restart<D>(*solver, opt.out_dir + "/restart.h5", "relaxed");
+    } else if (w.write_restart) {  // periodic, in the transient: a resumable state (wavestrike run --resume)
+      write_restart<D>(*solver, opt.out_dir + "/restart.h5", "transient");
     }
     if (w.ends_run) write_restart<D>(*solver, opt.out_dir + "/restart.h5", "transient");
     if (!(w.write_output || w.ends_phase || w.ends_run)) continue;  // history rows at output times

@@ -201,6 +201,7 @@ void Run::handshake() {
   setup_.relaxation_ticks = case_.relaxation_ticks;
   setup_.relaxation_constraints = case_.relaxation_constraints;
   setup_.end_ticks = case_.end_ticks;
+  setup_.start_ticks = case_.relaxation_ticks > 0 ? 0 : case_.start_ticks;
   Welcome w;
   w.accepted = true;
   w.setup = setup_;

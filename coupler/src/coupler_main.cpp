@@ -2,6 +2,7 @@
 //   mpirun -np 1 wavestrike-coupler CASE --out DIR/coupler : -np Ns wavestrike-sph CASE --out DIR/sph
 //          : -np 1 wavestrike-fe CASE --out DIR/fe
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -25,6 +26,11 @@ int main(int argc, char** argv) {
   bool check_only = false, from_relaxed = false;
   app.add_flag("--from-relaxed", from_relaxed,
                "the participants start from their relaxed.h5 files: skip the case's relaxation (wavestrike run --restart)");
+  long long resume_ticks = -1;
+  app.add_option("--resume-ticks", resume_ticks,
+                 "the participants resume the transient from restart files written at this time [1e-12 s ticks]: "
+                 "no relaxation (wavestrike run --resume)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--check", check_only, "validate the case's coupling section, print the schedule settings, exit");
   try {
     app.parse(argc, argv);
@@ -69,6 +75,15 @@ int main(int argc, char** argv) {
     if (from_relaxed) {
       spdlog::info("participants restart from the end of the relaxation: the transient starts at t = 0");
       c.relaxation_ticks = 0;
+    }
+    if (resume_ticks >= 0) {
+      if (resume_ticks >= c.end_ticks)
+        throw common::CaseError(case_file, 0, "time.end",
+                                fmt::format("the restart files are at t = {:g} s, not before time.end = {:g} s",
+                                            common::SimClock::seconds(resume_ticks), common::SimClock::seconds(c.end_ticks)));
+      spdlog::info("participants resume the transient at t = {:g} s", common::SimClock::seconds(resume_ticks));
+      c.relaxation_ticks = 0;
+      c.start_ticks = resume_ticks;
     }
     if (!c.coupled())
       throw common::CaseError(case_file, 0, "structure",

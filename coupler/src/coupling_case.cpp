@@ -60,12 +60,17 @@ CouplingCase CouplingCase::from_node(const CaseNode& root) {
     coupling->fail_here("a `coupling:` section needs a `structure:` section (a fluid-only case has no coupler)");
   const double default_output = time.has("output_interval") ? time.real("output_interval", Bounds::positive())
                                                             : t_end / 100.0;
+  const double default_restart = time.has("restart_interval") ? time.real("restart_interval", Bounds::positive())
+                                                             : t_end / 4.0;
+  c.restart_interval_ticks = std::max<std::int64_t>(1, SimClock::to_ticks_nearest(default_restart));
   if (!coupling) {
     c.output_interval_ticks = std::max<std::int64_t>(1, SimClock::to_ticks_nearest(default_output));
     return c;
   }
   const CaseNode& s = *coupling;
-  s.allow_keys({"n_sub", "max_n_sub", "relaxation", "window_timeout_s", "output_interval"});
+  s.allow_keys({"n_sub", "max_n_sub", "relaxation", "window_timeout_s", "output_interval", "restart_interval"});
+  if (s.has("restart_interval"))
+    c.restart_interval_ticks = to_ticks(s, "restart_interval", s.real("restart_interval", Bounds::positive()));
 
   c.n_sub.max_n_sub = static_cast<int>(s.integer_or("max_n_sub", 1000, Bounds::closed(1, 1e9)));
   if (s.has("n_sub")) {

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "wavestrike/common/restart_file.hpp"
+#include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/coupler/backends.hpp"
 
 namespace wavestrike::coupler {
@@ -98,8 +100,8 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   };
 
   if (!p.coupled) {
-    if (!o.restart_dir.empty())
-      throw std::invalid_argument("--restart is for coupled cases; a fluid-only case restarts with "
+    if (!o.restart_dir.empty() || !o.resume_dir.empty())
+      throw std::invalid_argument("--restart and --resume are for coupled cases; a fluid-only case restarts with "
                                   "wavestrike-sph CASE --out DIR --restart FILE");
     p.sph_out = o.out_dir;
     p.programs = {sph};
@@ -132,6 +134,14 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   };
   if (real_sph && p.sph_threads_min < p.sph_threads)
     contexts[1].insert(contexts[1].end(), {"--threads-min", std::to_string(p.sph_threads_min)});
+  if (!o.restart_dir.empty() && !o.resume_dir.empty())
+    throw std::invalid_argument("--restart and --resume: one or the other (a relaxed state, or a transient to go on with)");
+  if (!o.resume_dir.empty()) {
+    contexts[0].insert(contexts[0].end(), {"--resume-ticks", std::to_string(o.resume_ticks)});
+    p.restarted = true;
+    contexts[1].insert(contexts[1].end(), {"--restart", o.resume_dir + "/sph/restart.h5"});
+    contexts[2].insert(contexts[2].end(), {"--restart", o.resume_dir + "/fe/restart.h5"});
+  }
   if (!o.restart_dir.empty()) {
     for (const char* role : {"sph", "fe"}) {
       const std::string f = o.restart_dir + "/" + role + "/relaxed.h5";
@@ -149,6 +159,34 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
     p.argv.insert(p.argv.end(), contexts[i].begin(), contexts[i].end());
   }
   return p;
+}
+
+std::int64_t resume_point(const std::string& dir) {
+  const std::string sph = dir + "/sph/restart.h5", fe = dir + "/fe/restart.h5";
+  for (const auto& f : {sph, fe})
+    if (!std::filesystem::exists(f))
+      throw std::invalid_argument("--resume " + dir + ": no " + f + " (the folder of a coupled job that wrote a restart)");
+  common::RestartData s, f;
+  try {
+    s = common::RestartData::read(sph);
+    f = common::RestartData::read(fe);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("--resume ") + dir + ": " + e.what());
+  }
+  if (s.texts.count("phase") && s.text("phase") != "transient")
+    throw std::invalid_argument(fmt::format("--resume {}: {} holds the {} state, not a transient one (use --restart {} "
+                                            "to start the transient from the relaxed state)",
+                                            dir, sph, s.text("phase"), dir));
+  const std::int64_t sph_ticks = s.integer_scalar("ticks");
+  const auto& clock = f.integer_array("clock");
+  if (clock.size() < 4 || clock[3] != 0)
+    throw std::invalid_argument(fmt::format("--resume {}: {} holds a relaxation state, not a transient one", dir, fe));
+  if (clock[0] != sph_ticks)
+    throw std::invalid_argument(fmt::format("--resume {}: the restart files are of different times ({} at t = {:.12g} s, "
+                                            "{} at t = {:.12g} s): the job stopped between two writes",
+                                            dir, sph, common::SimClock::seconds(sph_ticks), fe,
+                                            common::SimClock::seconds(clock[0])));
+  return sph_ticks;
 }
 
 int machine_slots() {

@@ -178,6 +178,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--restart", o.restart_dir,
                       "start the transient from an earlier job's relaxed state (its output folder: sph/relaxed.h5, "
                       "fe/relaxed.h5); the relaxation is skipped");
+  run_cmd->add_option("--resume", o.resume_dir,
+                      "go on with an earlier job's transient from its last periodic restart (its output folder: "
+                      "sph/restart.h5, fe/restart.h5, written every coupling.restart_interval); write into a new --out");
   CLI11_PARSE(app, argc, argv);
 
   o.bin_dir = own_dir();
@@ -186,6 +189,13 @@ int main(int argc, char** argv) {
   coupler::LaunchPlan plan;
   try {
     c = coupler::CouplingCase::load(o.case_file);
+    if (!o.resume_dir.empty()) {
+      if (std::filesystem::exists(o.out_dir) && std::filesystem::equivalent(o.out_dir, o.resume_dir))
+        throw std::runtime_error("--resume " + o.resume_dir + " --out " + o.out_dir +
+                                 ": write the resumed job into a new folder (the restart files are read from the old one)");
+      o.resume_ticks = coupler::resume_point(o.resume_dir);
+      c.relaxation_ticks = 0;  // the progress line counts the transient only
+    }
     plan = coupler::plan_launch(c, o);
     for (const auto& p : plan.programs)
       if (!std::filesystem::exists(p))

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 
 #include "wavestrike/common/sim_clock.hpp"
@@ -42,7 +43,12 @@ Schedule::Schedule(const CouplingCase& c)
       output_(c.output_interval_ticks),
       policy_(c.n_sub),
       constraints_(c.relaxation_constraints != "none"),
-      phase_(c.relaxation_ticks > 0 ? Phase::relaxation : Phase::transient) {}
+      restart_(c.restart_interval_ticks),
+      phase_(c.relaxation_ticks > 0 ? Phase::relaxation : Phase::transient),
+      t_(c.relaxation_ticks > 0 ? 0 : c.start_ticks) {
+  if (t_ < 0 || t_ >= end_) throw std::invalid_argument("Schedule: the transient's start is not before its end");
+  next_restart_ = restart_ > 0 ? (t_ / restart_ + 1) * restart_ : INT64_MAX;
+}
 
 std::int64_t Schedule::phase_end_ticks() const { return phase_ == Phase::relaxation ? relaxation_ : end_; }
 
@@ -67,7 +73,10 @@ Window Schedule::next(double dt_sph, double dt_fe) const {
   w.constraints_active = phase_ == Phase::relaxation && constraints_;
   w.write_output = p.write_output;
   w.ends_phase = p.ends_phase;
-  w.write_restart = p.ends_phase && phase_ == Phase::relaxation;
+  // The relaxed state at the relaxation's end; in the transient, the output window at or after each
+  // multiple of the restart interval (not the last one: the participants write their final state anyway).
+  w.write_restart = phase_ == Phase::relaxation ? p.ends_phase
+                                                : p.write_output && !p.ends_phase && t_ + p.dt_ticks >= next_restart_;
   w.ends_run = p.ends_phase && phase_ == Phase::transient;
   return w;
 }
@@ -76,12 +85,14 @@ void Schedule::advance(const Window& w) {
   if (w.index != index_ || w.t_ticks != t_ || w.phase != phase_)
     throw std::logic_error("Schedule::advance with a window that is not the next one");
   ++index_;
+  if (w.write_restart && w.phase == Phase::transient && restart_ > 0) next_restart_ = ((w.t_ticks + w.dt_ticks) / restart_ + 1) * restart_;
   if (w.ends_run) {
     t_ += w.dt_ticks;
     done_ = true;
   } else if (w.ends_phase) {
     phase_ = Phase::transient;
     t_ = 0;
+    next_restart_ = restart_ > 0 ? restart_ : INT64_MAX;
   } else {
     t_ += w.dt_ticks;
   }

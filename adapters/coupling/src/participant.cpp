@@ -330,7 +330,7 @@ void Participant::initialize() {
                         m.is_leader());
   m.setup_ = std::move(w.setup);
   m.phase_ = m.setup_.relaxation_ticks > 0 ? Phase::relaxation : Phase::transient;
-  m.t_ticks_ = 0;
+  m.t_ticks_ = m.phase_ == Phase::transient ? m.setup_.start_ticks : 0;  // a resumed transient goes on
   m.window_ = 0;
   g_window = 0;
   m.initialized_ = true;

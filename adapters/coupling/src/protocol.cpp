@@ -149,6 +149,7 @@ Bytes encode(const Welcome& m) {
   w.put<std::int64_t>(s.relaxation_ticks);
   w.put_string(s.relaxation_constraints);
   w.put<std::int64_t>(s.end_ticks);
+  w.put<std::int64_t>(s.start_ticks);
   return w.take();
 }
 
@@ -166,6 +167,7 @@ Welcome decode_welcome(std::span<const std::byte> bytes) {
   s.relaxation_ticks = r.get<std::int64_t>("relaxation_ticks");
   s.relaxation_constraints = r.get_string("relaxation_constraints");
   s.end_ticks = r.get<std::int64_t>("end_ticks");
+  s.start_ticks = r.get<std::int64_t>("start_ticks");
   r.finish();
   return m;
 }

@@ -119,8 +119,10 @@ TEST(CoupledJob, RelaxationThenTransient) {
   const auto fe = read_json(dir + "/fe/summary.json"), sph = read_json(dir + "/sph/summary.json");
   EXPECT_GT(s["windows_relaxation"].get<int>(), 0);
   EXPECT_EQ(sph["relaxation_windows"], s["windows_relaxation"]);
-  EXPECT_EQ(fe["restarts"], 1);
-  EXPECT_EQ(sph["restarts"], 1);
+  // The relaxed state, then the transient's output windows at or after each multiple of the default
+  // restart interval time.end / 4 = 0.75 ms: at 1 and 2 ms (the last window writes the final state anyway).
+  EXPECT_EQ(fe["restarts"], 3);
+  EXPECT_EQ(sph["restarts"], 3);
   EXPECT_EQ(fe["t_elapsed_ticks"].get<std::int64_t>(), SimClock::to_ticks_nearest(0.005));
   const auto h = common::CsvTable::read(dir + "/coupler/history.csv");
   const auto phase = h.column("phase"), t = h.column("t");

@@ -135,3 +135,44 @@ TEST(RealSph, TransientFromTheRelaxedFilesMatchesTheUninterruptedJob) {
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("relaxed.h5"), std::string::npos) << bad.output;
 }
+
+// Resume: a job stopped at an output time (its last restart.h5 from both participants) goes on with
+// `wavestrike run --resume DIR`; the reference is the uninterrupted job: the float's height and vertical
+// speed and the fluid's kinetic energy at the end agree to round-off.
+TEST(RealSph, ResumedTransientMatchesTheUninterruptedJob) {
+  const std::string dir = test_dir("real_sph_resume");
+  std::ifstream in(std::string(WAVESTRIKE_SOURCE_DIR) + "/cases/float_square_half/case.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text = std::regex_replace(text, std::regex(R"(duration: [0-9.]+,)"), "duration: 0.01,");
+  ASSERT_NE(text.find("duration: 0.01,"), std::string::npos);
+  // The whole job to 0.04 s; the first part ends at the output time 0.02 s (windows of the whole job end
+  // there too, so both see the same windows).
+  const std::string whole = write_file(dir + "/whole.yaml", std::regex_replace(text, std::regex(R"(end: [0-9.]+)"), "end: 0.04"));
+  const std::string part = write_file(dir + "/part.yaml", std::regex_replace(text, std::regex(R"(end: [0-9.]+)"), "end: 0.02"));
+  const JobResult a = launch_real(whole, dir + "/whole");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const JobResult b = launch_real(part, dir + "/part");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const JobResult c = run_command(std::string(WAVESTRIKE_LAUNCHER_EXE) + " run " + whole + " --out " + dir +
+                                  "/resumed --resume " + dir + "/part --timeout 120");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_EQ(read_json(dir + "/resumed/summary.json")["windows_relaxation"], 0);
+  const auto fa = wavestrike::common::CsvTable::read(dir + "/whole/fe/history.csv");
+  const auto fc = wavestrike::common::CsvTable::read(dir + "/resumed/fe/history.csv");
+  const auto sa = wavestrike::common::CsvTable::read(dir + "/whole/sph/history.csv");
+  const auto sc = wavestrike::common::CsvTable::read(dir + "/resumed/sph/history.csv");
+  EXPECT_GT(fc.column("t").front(), 0.02);  // the resumed history goes on after the restart time
+  ASSERT_DOUBLE_EQ(fa.column("t").back(), fc.column("t").back());
+  EXPECT_NEAR(fc.column("float.y").back(), fa.column("float.y").back(), 1e-12);
+  EXPECT_NEAR(fc.column("float.vy").back(), fa.column("float.vy").back(), 1e-9 * std::abs(fa.column("float.vy").back()));
+  EXPECT_NEAR(sc.column("kinetic_energy").back(), sa.column("kinetic_energy").back(),
+              1e-9 * sa.column("kinetic_energy").back());
+  // A relaxed state is not a transient to go on with; the resumed job must not overwrite its source.
+  const JobResult relaxed_only = run_command(std::string(WAVESTRIKE_LAUNCHER_EXE) + " run " + whole + " --out " + dir +
+                                             "/bad --resume " + dir + "/nowhere");
+  EXPECT_EQ(relaxed_only.exit_code, 2) << relaxed_only.output;
+  EXPECT_NE(relaxed_only.output.find("no " + dir + "/nowhere/sph/restart.h5"), std::string::npos) << relaxed_only.output;
+  const JobResult same = run_command(std::string(WAVESTRIKE_LAUNCHER_EXE) + " run " + whole + " --out " + dir +
+                                     "/part --resume " + dir + "/part");
+  EXPECT_EQ(same.exit_code, 2) << same.output;
+}

@@ -60,6 +60,7 @@ TEST(Protocol, WelcomeRoundTrip) {
   w.setup.relaxation_ticks = 500000000000;
   w.setup.relaxation_constraints = "no_rotation";
   w.setup.end_ticks = 2000000000000;
+  w.setup.start_ticks = 500000000000;
   const Welcome d = decode_welcome(encode(w));
   EXPECT_FALSE(d.accepted);
   EXPECT_EQ(d.error, w.error);
@@ -71,6 +72,7 @@ TEST(Protocol, WelcomeRoundTrip) {
   EXPECT_EQ(d.setup.relaxation_ticks, w.setup.relaxation_ticks);
   EXPECT_EQ(d.setup.relaxation_constraints, "no_rotation");
   EXPECT_EQ(d.setup.end_ticks, w.setup.end_ticks);
+  EXPECT_EQ(d.setup.start_ticks, w.setup.start_ticks);
 }
 
 TEST(Protocol, StateAndForcesRoundTrip) {

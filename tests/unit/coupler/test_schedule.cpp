@@ -148,3 +148,38 @@ TEST(Schedule, RelaxationThenTransientRestartsThePhaseClock) {
   EXPECT_EQ(s.t_ticks(), c.end_ticks);
   EXPECT_EQ(s.elapsed_ticks(), s.total_ticks());
 }
+
+TEST(Schedule, PeriodicRestartsOnTheFirstOutputAtOrAfterEachMultiple) {
+  CouplingCase c = make_case(0.01, 0.0015);
+  c.restart_interval_ticks = SimClock::to_ticks_nearest(0.0025);
+  Schedule s(c);
+  std::vector<double> restart_times;
+  while (!s.done()) {
+    const Window w = s.next(4e-4, 1e-4);
+    if (w.write_restart) {
+      EXPECT_TRUE(w.write_output);
+      EXPECT_FALSE(w.ends_run);
+      restart_times.push_back(SimClock::seconds(w.t_ticks + w.dt_ticks));
+    }
+    s.advance(w);
+  }
+  // Outputs at 1.5, 3, 4.5, 6, 7.5, 9 ms; multiples of 2.5 ms at 2.5, 5, 7.5 (10 is the end).
+  ASSERT_EQ(restart_times.size(), 3u);
+  EXPECT_DOUBLE_EQ(restart_times[0], 0.003);
+  EXPECT_DOUBLE_EQ(restart_times[1], 0.006);
+  EXPECT_DOUBLE_EQ(restart_times[2], 0.0075);
+}
+
+TEST(Schedule, AResumedTransientStartsAtItsRestartTime) {
+  CouplingCase c = make_case(0.004, 0.001);
+  c.start_ticks = SimClock::to_ticks_nearest(0.002);
+  Schedule s(c);
+  EXPECT_EQ(s.phase(), Phase::transient);
+  EXPECT_EQ(s.t_ticks(), c.start_ticks);
+  const Window w = s.next(4e-4, 1e-4);
+  EXPECT_EQ(w.t_ticks, c.start_ticks);
+  while (!s.done()) s.advance(s.next(4e-4, 1e-4));
+  EXPECT_EQ(s.t_ticks(), c.end_ticks);
+  c.start_ticks = c.end_ticks;
+  EXPECT_THROW(Schedule{c}, std::invalid_argument);
+}

@@ -28,6 +28,12 @@ struct CouplingCase {
   std::int64_t relaxation_ticks = 0;       ///< 0: no relaxation phase
   std::string relaxation_constraints = "none";
   double window_timeout_s = 60.0;
+  /// Transient windows that end at or after each multiple of this (on an output time) have both
+  /// participants write restart.h5: a job can be resumed from there (wavestrike run --resume).
+  /// coupling.restart_interval, else time.restart_interval, else time.end / 4 (0: none).
+  std::int64_t restart_interval_ticks = 0;
+  /// The transient starts here (a resumed job; 0 otherwise). Set by the program, not the case.
+  std::int64_t start_ticks = 0;
 
   bool coupled() const { return !backend.empty(); }
 

@@ -3,6 +3,7 @@
 // wavestrike-sph alone for a fluid-only one), the threads per SPH rank, and the rank -> role layout
 // for messages. A pure function of the case and the options, so it is unit-tested.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,15 @@ struct LaunchOptions {
   /// An earlier job's output folder: the transient starts from its relaxed.h5 files (sph/, fe/), the
   /// coupler skips the relaxation. Empty: the case's own relaxation, if any.
   std::string restart_dir;
+  /// An earlier job's output folder whose transient is resumed from its periodic sph/restart.h5 and
+  /// fe/restart.h5, written at `resume_ticks` (read from them by the launcher: resume_point()).
+  std::string resume_dir;
+  std::int64_t resume_ticks = 0;
 };
+
+/// The time [ticks] of DIR/sph/restart.h5 and DIR/fe/restart.h5, which must be transient states of the
+/// same window; throws std::invalid_argument naming the files and what is wrong.
+std::int64_t resume_point(const std::string& dir);
 
 struct LaunchPlan {
   std::vector<std::string> argv;  ///< the command, argv[0] first

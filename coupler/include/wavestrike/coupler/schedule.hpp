@@ -5,7 +5,9 @@
 // A window starts at t (phase clock) and lasts dt = min(dt_sph, next output time - t, phase end - t,
 // cap), where cap = n_sub_max * dt_fe keeps the FE sub-cycling within the case's limit (max_n_sub, or
 // the fixed n_sub). The FE takes n_sub = ceil(dt / dt_fe) sub-steps (or the fixed n_sub), so each
-// sub-step is <= dt_fe. Times are counted, never accumulated: t_next = t + dt in ticks, and the last
+// sub-step is <= dt_fe. Restart files: at the end of the relaxation (relaxed.h5), and in the
+// transient on the first output window that ends at or after each multiple of the restart interval.
+// Times are counted, never accumulated: t_next = t + dt in ticks, and the last
 // window of a phase ends exactly on the phase end.
 
 #include <cstdint>
@@ -50,11 +52,12 @@ class Schedule {
   void advance(const coupling::Window& w);
 
  private:
-  std::int64_t relaxation_, end_, output_;
+  std::int64_t relaxation_, end_, output_, restart_;
   NSubPolicy policy_;
   bool constraints_;
   coupling::Phase phase_;
-  std::int64_t t_ = 0, index_ = 0;
+  std::int64_t t_ = 0, index_ = 0;  // t_ after phase_ in the constructor's initialiser list
+  std::int64_t next_restart_ = 0;   ///< transient: the next window to end at or after this writes restart.h5
   bool done_ = false;
 };
 

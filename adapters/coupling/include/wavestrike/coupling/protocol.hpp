@@ -19,7 +19,7 @@
 namespace wavestrike::coupling {
 
 inline constexpr std::uint32_t kProtocolMagic = 0x50435357;  // "WSCP" little-endian
-inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint16_t kProtocolVersion = 2;  // 2: Welcome carries the transient start
 
 /// A malformed, unexpected or out-of-step message. what() says who sent what, and in which window.
 class ProtocolError : public std::runtime_error {

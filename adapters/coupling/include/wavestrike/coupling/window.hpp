@@ -67,6 +67,7 @@ struct CouplingSetup {
   std::int64_t relaxation_ticks = 0;         ///< length of the relaxation phase; 0 = no relaxation
   std::string relaxation_constraints = "none";
   std::int64_t end_ticks = 0;                ///< end of the transient phase
+  std::int64_t start_ticks = 0;              ///< start of the transient phase (a resumed job; else 0)
 };
 
 }  // namespace wavestrike::coupling
