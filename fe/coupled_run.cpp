@@ -150,6 +150,9 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
           metrics.push_back(compute_metric(ms, series[k], relaxed[k]));
           if (auto p = metric_plot(ms, series[k], metrics.back(), spec.name); !p.is_null()) plots.push_back(p);
         }
+    std::vector<std::string> names;
+    for (const auto& pr : probes) names.push_back(pr.spec().name);
+    for (const auto& ps : spec.plots) plots.push_back(case_plot(ps, names, series, spec.name));
     j["plots"] = plots;
     bool pass = true;
     for (const auto& m : metrics) pass = pass && m.pass;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "wavestrike/common/case_file.hpp"
+#include "wavestrike/common/run_output.hpp"
 #include "wavestrike/fe/case_spec.hpp"
 #include "wavestrike/fe/io/gmsh.hpp"
 
@@ -482,14 +483,46 @@ ProbeSpec probe(const CaseNode& n, int dim) {
   return p;
 }
 
+// A time series from a CSV file named by `key` (path relative to the case file; one header line, '#'
+// comments): the first column is t [s], the second the value. Errors name the case file, the key and the
+// CSV's own line.
+ReferenceSeries reference_series(const CaseNode& n, const std::string& key) {
+  ReferenceSeries r;
+  r.file = n.resolve_path(n.text(key));
+  common::CsvTable table;
+  try {
+    table = common::CsvTable::read(r.file);
+  } catch (const std::exception& e) {
+    n.fail(key, e.what());
+  }
+  for (const auto& row : table.rows) {
+    if (row.size() < 2) n.fail(key, r.file + ": every row needs t and a value");
+    if (!std::isfinite(row[0]) || !std::isfinite(row[1])) n.fail(key, r.file + ": a non-finite number");
+    if (!r.t.empty() && !(row[0] > r.t.back())) n.fail(key, r.file + ": the times must increase strictly");
+    r.t.push_back(row[0]);
+    r.value.push_back(row[1]);
+  }
+  if (r.t.empty()) n.fail(key, r.file + ": no data rows");
+  return r;
+}
+
 MetricSpec metric(const CaseNode& n) {
   n.allow_keys({"name", "probe", "kind", "reference", "tolerance", "relative_tolerance", "window", "unit", "note",
-                "symmetry", "offset"});
+                "symmetry", "offset", "reference_file"});
   MetricSpec m;
   m.name = n.text("name");
   m.probe = n.text("probe");
   m.kind = n.choice("kind", {"relaxed", "final", "final_magnitude", "final_tilt", "max", "min", "mean", "amplitude",
-                             "frequency", "max_relative_drift"});
+                             "frequency", "max_relative_drift", "rms_error"});
+  if (m.kind == "rms_error") {
+    // RMS of (probe - reference) at the reference's own sample times: a measured series against the run
+    for (const char* k : {"reference", "relative_tolerance"})
+      if (n.has(k)) n.fail(k, "an 'rms_error' metric is compared with 'reference_file'; give 'tolerance' only");
+    if (!n.has("tolerance")) n.fail_here("an 'rms_error' metric needs a 'tolerance' (the largest RMS error)");
+    m.reference_series = reference_series(n, "reference_file");
+  } else if (n.has("reference_file")) {
+    n.fail("reference_file", "only an 'rms_error' metric takes a 'reference_file'");
+  }
   if (m.kind == "final_tilt") {
     m.symmetry = n.real("symmetry", Bounds::positive());
     m.offset = n.real_or("offset", 0.0);
@@ -501,7 +534,8 @@ MetricSpec metric(const CaseNode& n) {
   if (n.has("tolerance")) m.tolerance = n.real("tolerance", Bounds::non_negative());
   if (n.has("relative_tolerance")) m.relative_tolerance = n.real("relative_tolerance", Bounds::non_negative());
   if (m.tolerance && m.relative_tolerance) n.fail("relative_tolerance", "give 'tolerance' or 'relative_tolerance'");
-  if ((m.tolerance || m.relative_tolerance) && !m.reference && m.kind != "max_relative_drift")
+  if ((m.tolerance || m.relative_tolerance) && !m.reference && m.kind != "max_relative_drift" &&
+      m.kind != "rms_error")
     n.fail("tolerance", "a tolerance needs a 'reference'");
   if (n.has("window")) {
     const auto w = n.reals("window", 2, Bounds::non_negative());
@@ -518,7 +552,7 @@ MetricSpec metric(const CaseNode& n) {
 CaseSpec parse(const CaseNode& root, bool embedded = false) {
   std::vector<std::string> keys{"case", "description", "dimension", "time", "gravity", "relaxation", "curves",
                                 "materials", "parts", "boundary", "loads", "lumped_masses", "springs", "probes",
-                                "metrics", "output"};
+                                "metrics", "plots", "output"};
   if (embedded) keys.push_back("backend");
   root.allow_keys(keys);
   CaseSpec c;
@@ -693,6 +727,34 @@ CaseSpec parse(const CaseNode& root, bool embedded = false) {
       if (m.kind == "relaxed" && !c.relaxation.enabled)
         mn.fail("kind", "'relaxed' needs a 'relaxation' section");
       c.metrics.push_back(m);
+    }
+  }
+  if (root.has("plots")) {
+    for (const auto& pn : root.sequence("plots")) {
+      pn.allow_keys({"file", "title", "ylabel", "probes", "references"});
+      PlotSpec p;
+      p.file = pn.text("file");
+      if (p.file.size() < 5 || p.file.substr(p.file.size() - 4) != ".png" || p.file.find('/') != std::string::npos)
+        pn.fail("file", "expected a file name ending in .png (written in the run's output folder)");
+      p.title = pn.text_or("title", "");
+      p.ylabel = pn.text_or("ylabel", "");
+      const auto list = pn.child("probes");
+      if (!list.is_sequence() || list.yaml().size() == 0) pn.fail("probes", "expected a list of probe names");
+      for (const auto& q : list.yaml()) {
+        const auto name = q.IsScalar() ? q.as<std::string>() : std::string();
+        if (!probe_names.count(name)) pn.fail("probes", "unknown probe '" + name + "'");
+        p.probes.push_back(name);
+      }
+      if (pn.has("references"))
+        for (const auto& rn : pn.sequence("references")) {
+          rn.allow_keys({"file", "label", "style"});
+          PlotSpec::Reference r;
+          r.series = reference_series(rn, "file");
+          r.label = rn.text("label");
+          r.style = rn.choice_or("style", "points", {"points", "line", "dashed"});
+          p.references.push_back(std::move(r));
+        }
+      c.plots.push_back(std::move(p));
     }
   }
   if (c.end_time == 0 && !c.relaxation.enabled) t.fail("end", "must be > 0 unless the case relaxes");

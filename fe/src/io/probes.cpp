@@ -118,7 +118,33 @@ double series_frequency(const Series& s, double t0, double t1) {
   return (crossings.size() - 1) / (2.0 * (crossings.back() - crossings.front()));
 }
 
+double series_at(const Series& s, double t) {
+  if (s.t.empty() || t < s.t.front() || t > s.t.back()) return std::nan("");
+  const auto hi = std::lower_bound(s.t.begin(), s.t.end(), t);
+  const std::size_t i = static_cast<std::size_t>(hi - s.t.begin());
+  if (s.t[i] == t || i == 0) return s.value[i];
+  const double w = (t - s.t[i - 1]) / (s.t[i] - s.t[i - 1]);
+  return s.value[i - 1] + w * (s.value[i] - s.value[i - 1]);
+}
+
+double series_rms_error(const Series& s, const ReferenceSeries& ref, double t0, double t1) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < ref.t.size(); ++k) {
+    if (ref.t[k] < t0 || ref.t[k] > t1) continue;
+    const double e = series_at(s, ref.t[k]) - ref.value[k];
+    sum += e * e;
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : std::nan("");
+}
+
 namespace {
+std::string file_name(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
 // A body with an N-fold symmetry settles in one of N equivalent states: fold the tilt into
 // [0, symmetry) and report it from the face it is farther from (max(t, symmetry - t)), the
 // convention of the float references (a square at s = 1/4: 63.4 deg either way it rolled).
@@ -131,6 +157,17 @@ double folded_tilt(const MetricSpec& spec, double angle) {
 nlohmann::json metric_plot(const MetricSpec& spec, const Series& s, const common::Metric& m,
                            const std::string& case_name) {
   if (!m.reference || s.t.empty() || spec.kind == "max_relative_drift") return nullptr;
+  if (spec.kind == "rms_error") {  // the run against the reference's samples
+    const auto& ref = *spec.reference_series;
+    nlohmann::json series = nlohmann::json::array();
+    series.push_back(common::plot_series(fmt::format("wavestrike (RMS error {:.4g})", m.value), s.t, s.value, "line"));
+    series.push_back(common::plot_series("reference: " + file_name(ref.file), ref.t, ref.value, "points"));
+    return {{"file", spec.name + ".png"},
+            {"title", case_name + ": " + spec.name + (m.note.empty() ? "" : "\n" + m.note)},
+            {"xlabel", "t [s] (transient)"},
+            {"ylabel", spec.probe + (m.unit.empty() ? "" : " [" + m.unit + "]")},
+            {"series", series}};
+  }
   std::vector<double> y = s.value;
   for (double& v : y) {
     if (spec.kind == "final_tilt") v = folded_tilt(spec, v);
@@ -174,6 +211,8 @@ common::Metric compute_metric(const MetricSpec& spec, const Series& s, double re
     v = series_amplitude(s, t0, t1);
   } else if (spec.kind == "frequency") {
     v = series_frequency(s, t0, t1);
+  } else if (spec.kind == "rms_error") {
+    v = series_rms_error(s, *spec.reference_series, t0, t1);
   } else if (spec.kind == "max_relative_drift") {
     double worst = 0;
     if (!s.value.empty()) {
@@ -194,6 +233,12 @@ common::Metric compute_metric(const MetricSpec& spec, const Series& s, double re
     v = spec.kind == "max" ? hi : spec.kind == "min" ? lo : (n ? sum / n : std::nan(""));
   }
   m.value = v;
+  if (spec.kind == "rms_error") {  // an upper bound: the ideal is 0, the tolerance the largest error
+    m.reference = 0.0;
+    m.tolerance = *spec.tolerance;
+    m.pass = std::isfinite(v) && v <= *m.tolerance;
+    return m;
+  }
   if (spec.kind == "max_relative_drift") {
     m.reference = spec.reference ? *spec.reference : 0.0;
     if (spec.tolerance) m.tolerance = *spec.tolerance;
@@ -206,6 +251,20 @@ common::Metric compute_metric(const MetricSpec& spec, const Series& s, double re
   if (spec.relative_tolerance && spec.reference) m.tolerance = *spec.relative_tolerance * std::abs(*spec.reference);
   m.pass = std::isfinite(v) && (!m.tolerance || !m.reference || std::abs(v - *m.reference) <= *m.tolerance);
   return m;
+}
+
+nlohmann::json case_plot(const PlotSpec& spec, const std::vector<std::string>& names,
+                         const std::vector<Series>& series, const std::string& case_name) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& probe : spec.probes)
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (names[k] == probe) out.push_back(common::plot_series("wavestrike " + probe, series[k].t, series[k].value, "line"));
+  for (const auto& r : spec.references) out.push_back(common::plot_series(r.label, r.series.t, r.series.value, r.style));
+  return {{"file", spec.file},
+          {"title", case_name + (spec.title.empty() ? "" : ": " + spec.title)},
+          {"xlabel", "t [s] (transient)"},
+          {"ylabel", spec.ylabel},
+          {"series", out}};
 }
 
 template class Probe<2>;

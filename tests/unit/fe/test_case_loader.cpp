@@ -1,6 +1,9 @@
 // Case loading: good cases load; malformed ones raise CaseError naming file, line, key and allowed values.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "case_error.hpp"
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/fe/case_spec.hpp"
@@ -77,4 +80,69 @@ TEST(CaseLoader, UnknownDof) {
   const auto e = error_of(t);
   EXPECT_NE(e.find("unknown dof 'rx'"), std::string::npos) << e;
   EXPECT_NE(e.find("rz"), std::string::npos) << e;
+}
+
+namespace {
+// A case in a temporary folder beside a reference CSV (rms_error metrics and plots read it on load).
+std::string case_dir_with_csv(const std::string& csv) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("wavestrike_fe_ref_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "ref.csv") << csv;
+  return dir.string();
+}
+std::string with_rms_metric(const std::string& extra = "tolerance: 0.01") {
+  return std::string(kGood) +
+         "probes:\n  - {name: tip_y, node: {at: [1, 0]}, quantity: displacement, component: y}\n"
+         "metrics:\n  - {name: err, probe: tip_y, kind: rms_error, reference_file: ref.csv, " + extra + "}\n";
+}
+std::string load_error(const std::string& text, const std::string& dir) {
+  try {
+    load_case_string(text, dir + "/case.yaml");
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(CaseLoader, RmsErrorMetricReadsItsReferenceRelativeToTheCase) {
+  const auto dir = case_dir_with_csv("# source: a test\nt [s],u [m]\n0.1, 0.5\n0.2, 0.7\n");
+  const auto c = load_case_string(with_rms_metric(), dir + "/case.yaml");
+  ASSERT_EQ(c.metrics.size(), 1u);
+  ASSERT_TRUE(c.metrics[0].reference_series);
+  EXPECT_EQ(c.metrics[0].reference_series->t, (std::vector<double>{0.1, 0.2}));
+  EXPECT_EQ(c.metrics[0].reference_series->value, (std::vector<double>{0.5, 0.7}));
+  EXPECT_EQ(*c.metrics[0].tolerance, 0.01);
+}
+
+TEST(CaseLoader, RmsErrorMetricRefusesBadReferences) {
+  const auto dir = case_dir_with_csv("t,u\n0.2, 0.5\n0.1, 0.7\n");
+  EXPECT_NE(load_error(with_rms_metric(), dir).find("increase strictly"), std::string::npos);
+  EXPECT_NE(load_error(with_rms_metric("tolerance: 0.01, reference: 0"), dir).find("reference_file"),
+            std::string::npos);
+  const auto no_tol = load_error(with_rms_metric("unit: m"), dir);
+  EXPECT_NE(no_tol.find("needs a 'tolerance'"), std::string::npos) << no_tol;
+  const auto missing = load_error(std::string(with_rms_metric()).replace(with_rms_metric().find("ref.csv"), 7, "no.csv"), dir);
+  EXPECT_NE(missing.find("metrics[0].reference_file"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("no.csv"), std::string::npos) << missing;
+  const auto dir2 = case_dir_with_csv("t,u\n0.1, x\n");
+  const auto nan = load_error(with_rms_metric(), dir2);
+  EXPECT_NE(nan.find("ref.csv:2"), std::string::npos) << nan;  // the CSV's own line
+}
+
+TEST(CaseLoader, PlotNamesKnownProbes) {
+  const auto dir = case_dir_with_csv("t,u\n0.1, 0.5\n");
+  const std::string base = std::string(kGood) +
+                           "probes:\n  - {name: tip_y, node: {at: [1, 0]}, quantity: displacement, component: y}\n";
+  const auto c = load_case_string(
+      base + "plots:\n  - {file: tip.png, probes: [tip_y], references: [{file: ref.csv, label: exp}]}\n",
+      dir + "/case.yaml");
+  ASSERT_EQ(c.plots.size(), 1u);
+  EXPECT_EQ(c.plots[0].references[0].style, "points");
+  EXPECT_EQ(c.plots[0].references[0].series.value, std::vector<double>{0.5});
+  const auto e = load_error(base + "plots:\n  - {file: tip.png, probes: [tip_x]}\n", dir);
+  EXPECT_NE(e.find("unknown probe 'tip_x'"), std::string::npos) << e;
+  EXPECT_NE(load_error(base + "plots:\n  - {file: tip.svg, probes: [tip_y]}\n", dir).find(".png"), std::string::npos);
 }

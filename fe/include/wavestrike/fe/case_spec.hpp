@@ -141,12 +141,20 @@ struct ProbeSpec {
   std::string component;  ///< x|y|z|magnitude
 };
 
+/// A measured or published time series read from a CSV file (first column t [s], second the value).
+struct ReferenceSeries {
+  std::string file;  ///< absolute path (the case gives it relative to the case file)
+  std::vector<double> t, value;
+};
+
 /// A metric written to summary.json, computed from a probe.
 struct MetricSpec {
   std::string name, probe;
   /// relaxed (value at the end of relaxation) | final | max | min | mean | amplitude | frequency |
-  /// max_relative_drift (max |p(t) - p(0)| / |p(0)|) | final_tilt (see symmetry)
+  /// max_relative_drift (max |p(t) - p(0)| / |p(0)|) | final_tilt (see symmetry) |
+  /// rms_error (RMS of probe - reference_file at the reference's times in the window; pass: <= tolerance)
   std::string kind;
+  std::optional<ReferenceSeries> reference_series;  ///< rms_error: the `reference_file`
   std::optional<double> reference, tolerance, relative_tolerance;
   double window_start = 0;  ///< transient-time window for amplitude/frequency/min/max/mean
   std::optional<double> window_end;
@@ -154,6 +162,17 @@ struct MetricSpec {
   /// of its reference face at the start [deg], added to the probe's rotation since the start
   double symmetry = 0, offset = 0;
   std::string unit, note;
+};
+
+/// A plot of probes against time with reference series (summary.json "plots", rendered to DIR/file).
+struct PlotSpec {
+  std::string file, title, ylabel;
+  std::vector<std::string> probes;
+  struct Reference {
+    ReferenceSeries series;
+    std::string label, style;  ///< style: points | line | dashed
+  };
+  std::vector<Reference> references;
 };
 
 struct RelaxationSpec {
@@ -183,6 +202,7 @@ struct CaseSpec {
   std::vector<SpringSpec> springs;
   std::vector<ProbeSpec> probes;
   std::vector<MetricSpec> metrics;
+  std::vector<PlotSpec> plots;
 
   const CurveSpec* curve(const std::string& n) const;
   const MaterialSpec* material(const std::string& n) const;
