@@ -32,7 +32,11 @@ def plot_described(out_dir, summary):
         ax.set_xlabel(p.get("xlabel", ""))
         ax.set_ylabel(p.get("ylabel", ""))
         ax.grid(True, alpha=0.3)
-        ax.legend()
+        if len(p["series"]) > 4:  # many curves: the legend below the axes, where it hides no data
+            fig.set_size_inches(7, 5.5)
+            ax.legend(fontsize=8, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.14))
+        else:
+            ax.legend()
         fig.tight_layout()
         fig.savefig(os.path.join(out_dir, p["file"]), dpi=120)
         plt.close(fig)
