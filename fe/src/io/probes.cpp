@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 
@@ -140,11 +141,6 @@ double series_rms_error(const Series& s, const ReferenceSeries& ref, double t0, 
 }
 
 namespace {
-std::string file_name(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
 // A body with an N-fold symmetry settles in one of N equivalent states: fold the tilt into
 // [0, symmetry) and report it from the face it is farther from (max(t, symmetry - t)), the
 // convention of the float references (a square at s = 1/4: 63.4 deg either way it rolled).
@@ -161,7 +157,7 @@ nlohmann::json metric_plot(const MetricSpec& spec, const Series& s, const common
     const auto& ref = *spec.reference_series;
     nlohmann::json series = nlohmann::json::array();
     series.push_back(common::plot_series(fmt::format("wavestrike (RMS error {:.4g})", m.value), s.t, s.value, "line"));
-    series.push_back(common::plot_series("reference: " + file_name(ref.file), ref.t, ref.value, "points"));
+    series.push_back(common::plot_series("reference: " + std::filesystem::path(ref.file).filename().string(), ref.t, ref.value, "points"));
     return {{"file", spec.name + ".png"},
             {"title", case_name + ": " + spec.name + (m.note.empty() ? "" : "\n" + m.note)},
             {"xlabel", "t [s] (transient)"},
