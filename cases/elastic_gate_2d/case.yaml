@@ -36,7 +36,8 @@ structure:
   time: {end: 0.4, output_interval: 0.002}
   gravity: [0, -9.81]
   materials:
-    # Antoci et al. (2007): rho 1100 kg/m^3, E = 12 MPa, nu = 0.4
+    # Antoci et al. (2007): rho 1100 kg/m^3, E = 12 MPa, nu = 0.4. Other papers use 10 MPa, which meets
+    # both targets here (40.3 mm, RMS 9.6 mm; README.md): the case keeps the experimenters' value.
     rubber: {type: elastic, density: 1100.0, youngs_modulus: 12.0e6, poisson_ratio: 0.4}
   parts:
     - name: gate
@@ -74,5 +75,7 @@ structure:
         - {file: numerical_ref_x_displacement_yang_2012_sph_fem.csv, label: "SPH-FEM ux (Yang 2012)", style: dashed}
         - {file: numerical_ref_y_displacement_yang_2012_sph_fem.csv, label: "SPH-FEM uy (Yang 2012)", style: dashed}
 coupling:
+  # no relaxation: the experiment starts from rest under the full hydrostatic load on the straight gate,
+  # the state the run starts from (hydrostatic density, the first particle column at the contact gap)
   n_sub: auto
   window_timeout_s: 60
