@@ -6,7 +6,9 @@ add_library(wavestrike_coupler
   src/schedule.cpp
   src/coupler.cpp
   src/launch_plan.cpp
-  src/run_summary.cpp)
+  src/run_summary.cpp
+  src/sweep.cpp
+  src/sweep_driver.cpp)
 add_library(wavestrike::coupler ALIAS wavestrike_coupler)
 target_include_directories(wavestrike_coupler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wavestrike_coupler
@@ -16,6 +18,8 @@ target_link_libraries(wavestrike_coupler
 add_executable(wavestrike-coupler src/coupler_main.cpp)
 target_link_libraries(wavestrike-coupler PRIVATE wavestrike::coupler CLI11::CLI11 wavestrike::build_flags)
 
-add_executable(wavestrike src/launcher_main.cpp)
+add_executable(wavestrike src/launcher_main.cpp src/sweep_cli.cpp)
 target_link_libraries(wavestrike PRIVATE wavestrike::coupler CLI11::CLI11 nlohmann_json::nlohmann_json
   wavestrike::build_flags)
+# `wavestrike sweep` draws sweep.png with this script (--plot-script overrides it).
+target_compile_definitions(wavestrike PRIVATE WAVESTRIKE_PLOT_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")

@@ -82,7 +82,10 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
   double sub_steps = 0;
   const double wall_start = common::wall_seconds();
   s.velocities(vel);
-  while (auto w = part.exchange_structure(pos, vel, s.stable_time_step())) {
+  double dt_fe_sent = s.stable_time_step();
+  while (auto w = part.exchange_structure(pos, vel, dt_fe_sent)) {
+    // Never step past the stable step this window was planned with (Window::sub_step_violation).
+    if (const std::string bad = w->sub_step_violation(dt_fe_sent); !bad.empty()) part.abort(bad);
     if (w->phase != phase) {
       phase = w->phase;
       s.end_relaxation();
@@ -99,6 +102,7 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     }
     ++windows;
     sub_steps += w->n_sub;
+    dt_fe_sent = s.stable_time_step();
     s.positions(pos);
     s.velocities(vel);
     if (w->write_output || w->ends_phase || w->ends_run) {

@@ -23,6 +23,7 @@
 #include "wavestrike/coupler/coupling_case.hpp"
 #include "wavestrike/coupler/launch_plan.hpp"
 #include "wavestrike/coupler/run_summary.hpp"
+#include "wavestrike/coupler/sweep.hpp"
 
 namespace {
 using namespace wavestrike;
@@ -176,7 +177,13 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--restart", o.restart_dir,
                       "start the transient from an earlier job's relaxed state (its output folder: sph/relaxed.h5, "
                       "fe/relaxed.h5); the relaxation is skipped");
+  coupler::sweep::Options sweep_options;
+  auto* sweep_cmd = coupler::sweep::add_command(app, sweep_options);
   CLI11_PARSE(app, argc, argv);
+  if (sweep_cmd->parsed()) {
+    sweep_options.launcher = own_dir() + "/wavestrike";
+    return coupler::sweep::run_sweep(sweep_options);
+  }
 
   o.bin_dir = own_dir();
   o.as_root = geteuid() == 0;

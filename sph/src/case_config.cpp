@@ -1,7 +1,10 @@
 #include "wavestrike/sph/case_config.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 
 namespace wavestrike::sph {
@@ -212,7 +215,17 @@ SphCase parse_sph_case(const CaseNode& root) {
   c.kernel = k == "wendland_c2" ? KernelType::wendland_c2 : KernelType::cubic_spline;
   c.dp = num.real("particle_spacing", Bounds::positive());
   c.h_over_dp = num.real_or("h_over_dp", 1.3, Bounds::closed(1.0, 2.5));
-  c.cfl = num.real_or("cfl", 0.2, {0.0, 0.5, true, false});
+  // Stability limit of the time step dt = cfl min(h / (c0 + |v|max), sqrt(h / |a|max)) (Solver::stable_time_step).
+  // Monaghan (1992, ARA&A 30, sec. 10) bounds the force criterion at 0.25 sqrt(h/|f|) and the Courant one at
+  // 0.4 h/(c + ...); one cfl scales both here, so 0.25 is where both hold. Measured with this scheme (two-step
+  // Verlet, delta-SPH, h = 1.3 dp): cases/dambreak_2d (a/40) runs at 0.25 and goes unstable at 0.27 and 0.3
+  // (density out of band within 0.013 s; coupler/README.md "Sweeps" has the grid).
+  c.cfl = num.real_or("cfl", 0.2, Bounds::positive());
+  if (c.cfl > kCflStabilityLimit)
+    num.fail("cfl", fmt::format("{:g} is above the stability limit {:g} of the time step (dt = cfl min(h/(c0+|v|), "
+                                "sqrt(h/|a|)); Monaghan 1992's force criterion is 0.25 sqrt(h/|a|); the dam break "
+                                "goes unstable at 0.27)",
+                                c.cfl, kCflStabilityLimit));
   c.wall_viscosity = num.real_or("wall_viscosity", 1.0, Bounds::closed(0, 1));
 
   // Motions first, so that walls can refer to them by name.
@@ -308,6 +321,33 @@ SphCase parse_sph_case(const CaseNode& root) {
     if (c.contact.gap * c.dp >= 2 * c.h())
       root.map("contact").fail("gap", "must be below the kernel support 2h / dp = " + std::to_string(2 * c.h() / c.dp));
     c.contact.stiffness = contact_stiffness_for_gap(c.kernel, c.dim, c.h(), c.dp, c.contact);
+  }
+  if (c.contact.enabled) {
+    // A layer too soft for the pressure lets particles through the structure (contact_layer_capacity).
+    const ContactCapacity cap = contact_layer_capacity(c.kernel, c.dim, c.h(), c.dp, c.contact);
+    c.contact_capacity = cap;
+    if (c.contact.stiffness_from_gap() && c.contact.gap * c.dp <= cap.peak_distance)
+      root.map("contact").fail(
+          "gap", fmt::format("{:g} dp is not beyond the peak of the contact force at {:.3g} dp (exponent {:g}, h = {:g} "
+                             "dp): a particle pushed closer than the gap feels less force and passes through the "
+                             "structure; give a gap above {:.3g}",
+                             c.contact.gap, cap.peak_distance / c.dp, c.contact.exponent, c.h_over_dp,
+                             cap.peak_distance / c.dp));
+    Real lo = std::numeric_limits<Real>::max(), hi = std::numeric_limits<Real>::lowest();
+    for (const Shape& s : c.fluid) {
+      std::array<Real, 3> a, b;
+      s.bounds(a, b, dim, c.dp);
+      lo = std::min(lo, a[dim - 1]);
+      hi = std::max(hi, b[dim - 1]);
+    }
+    const Real p_bottom = c.rho0 * c.gravity_magnitude() * std::max<Real>(0, hi - lo);
+    if (p_bottom > cap.max_pressure)
+      c.warnings.push_back(fmt::format(
+          "contact: the layer holds at most {:.4g} Pa (the peak of the contact force, at {:.3g} dp), less than the "
+          "hydrostatic pressure rho0 g H = {:.4g} Pa at the bottom of the water: particles pass through any part of "
+          "the structure deeper than {:.3g} m below the surface (raise contact.design_pressure or the exponent, or "
+          "widen contact.gap)",
+          cap.max_pressure, cap.peak_distance / c.dp, p_bottom, cap.max_pressure / (c.rho0 * c.gravity_magnitude())));
   }
 
   // Consistency checks that need several keys.

@@ -53,4 +53,31 @@ Real contact_stiffness_for_gap(KernelType kernel, int dim, Real h, Real dp, cons
   return target / per_k;
 }
 
+ContactCapacity contact_layer_capacity(KernelType kernel, int dim, Real h, Real dp, const ContactSettings& s) {
+  // F(d) is smooth with one peak: sample it over (0, 2h), then refine around the best sample (golden section).
+  auto force = [&](Real d) {
+    return dim == 2 ? with_kernel<2>(kernel, h, [&](const auto& k) { return wall_force_per_stiffness<2>(k, dp, d, s); })
+                    : with_kernel<3>(kernel, h, [&](const auto& k) { return wall_force_per_stiffness<3>(k, dp, d, s); });
+  };
+  const int samples = 100;
+  const Real reach = 2 * h;
+  int best = 1;
+  Real best_f = 0;
+  for (int i = 1; i < samples; ++i) {
+    const Real f = force(reach * i / samples);
+    if (f > best_f) best_f = f, best = i;
+  }
+  Real a = reach * (best - 1) / samples, b = reach * (best + 1) / samples;
+  const Real r = 0.5 * (std::sqrt(5.0) - 1);
+  for (int it = 0; it < 40; ++it) {
+    const Real x1 = b - r * (b - a), x2 = a + r * (b - a);
+    if (force(x1) > force(x2)) b = x2;
+    else a = x1;
+  }
+  ContactCapacity c;
+  c.peak_distance = 0.5 * (a + b);
+  c.max_pressure = s.stiffness * force(c.peak_distance) / std::pow(dp, dim - 1);
+  return c;
+}
+
 }  // namespace wavestrike::sph

@@ -91,6 +91,7 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
   }();
   spdlog::info("case '{}' ({}D): {} fluid + {} wall particles, dp = {} m, h = {} m, c0 = {} m/s, dt0 = {:.3g} s",
                c.name, D, s.fluid_count(), s.wall_count(), c.dp, c.h(), c.c0, dt0);
+  for (const auto& w : c.warnings) spdlog::warn("{}: {}", c.file, w);
   if (opt.check_only) {
     const double steps = (c.t_end - s.clock().time()) / dt0;
     std::printf("case: %s (%s)\n", c.name.c_str(), c.file.c_str());
@@ -102,6 +103,12 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
     std::printf("initial stable time step: %.4g s\nend time: %g s (about %.0f steps, %.3g particle-steps)\n", dt0,
                 c.t_end, steps, steps * s.particles().size());
     std::printf("relaxation: %s\n", c.relaxation.enabled && !opt.restart ? "yes" : "no");
+    if (c.contact.enabled)
+      std::printf("contact layer: K = %.4g Pa, exponent %g; holds up to %.4g Pa (force peak at %.3g dp)%s\n",
+                  c.contact.stiffness, c.contact.exponent, c.contact_capacity.max_pressure,
+                  c.contact_capacity.peak_distance / c.dp,
+                  c.contact.stiffness_from_gap() ? fmt::format(", gap {:g} dp at {:g} Pa", c.contact.gap,
+                                                               c.contact.design_pressure).c_str() : "");
     std::printf("check: ok\n");
     return 0;
   }

@@ -498,7 +498,8 @@ void Solver<D>::check_state_and_update_dt() {
       what << "particle left the domain (geometry.domain)";
     else
       what << "density " << p_.rho[i] << " kg/m^3 outside rho0 x (1 +- " << band
-           << ") (checks.density_band): the flow is too fast for c0 or unstable";
+           << ") (checks.density_band): the flow is too fast for c0 or unstable (numerics.cfl = " << c_.cfl
+           << ", limit " << kCflStabilityLimit << ")";
     throw SphFailure(what.str(), p_.id[i], format_position<D>(p_.x[i]), t, clock_.step());
   }
   const Real dt_cfl = h_ / (c_.c0 + std::sqrt(vmax2));

@@ -28,6 +28,10 @@ gtest_discover_tests(coupler_integration_tests PROPERTIES LABELS integration TIM
 wavestrike_job_tests(coupler_real_sph_tests test_real_sph.cpp)
 gtest_discover_tests(coupler_real_sph_tests PROPERTIES LABELS integration TIMEOUT 180)
 
+# wavestrike sweep on a tiny fluid-only dam break (a 2 x 2 grid of ~1 s runs, resumed twice: ~15-30 s).
+wavestrike_job_tests(coupler_sweep_tests test_sweep.cpp)
+gtest_discover_tests(coupler_sweep_tests PROPERTIES LABELS integration TIMEOUT 240)
+
 # wavestrike-coupler --check: validates the coupling section without MPI.
 add_test(NAME coupler_check_good_case
   COMMAND wavestrike-coupler --check ${CMAKE_CURRENT_SOURCE_DIR}/cases/fake_coupled.yaml)

@@ -118,6 +118,9 @@ std::vector<BadCase> bad_cases() {
       {"empty_fluid_list", "  fluid:\n    - box: {min: [0, 0], max: [0.05, 0.1]}\n", "  fluid: []\n", "geometry.fluid",
        17},
       {"cfl_out_of_range", "cfl: 0.2", "cfl: 0.9", "numerics.cfl", 13},
+      {"cfl_above_stability_limit", "cfl: 0.2", "cfl: 0.3", "numerics.cfl", 13},
+      {"contact_gap_inside_force_peak", "", "contact: {exponent: 4, gap: 0.3, design_pressure: 1000}\n",
+       "contact.gap", 23},
       {"unknown_shape_key", "layers: 3", "layrs: 3", "geometry.walls[0].tank.layrs", 20},
       {"unknown_motion_type", "type: linear", "type: spiral", "motions.piston.type", 15},
       {"motion_named_fixed", "  piston: {type: linear", "  fixed: {type: linear", "motions.fixed", 15},
@@ -148,6 +151,62 @@ TEST_P(BadCaseFile, ExitsWithCode2NamingFileKeyAndLineAndWritesNothing) {
   const Result chk = run("'" + file + "' --check", dir);
   EXPECT_EQ(chk.rc, 2) << chk.err;
   EXPECT_EQ(chk.out.find("check: ok"), std::string::npos);
+}
+
+// Method limits (issue 10): a setting past what the method can take is refused by --check, naming the
+// key, the value and the limit, or (where it may still work) warned about.
+double number_after(const std::string& text, const std::string& before) {
+  const auto p = text.find(before);
+  if (p == std::string::npos) return -1;
+  return std::stod(text.substr(p + before.size()));
+}
+
+TEST(MethodLimits, CflAboveTheStabilityLimitNamesKeyValueAndLimit) {
+  const std::string dir = work_dir("limit_cfl");
+  const std::string file = dir + "/case.yaml";
+  std::string text = kBase;
+  text.replace(text.find("cfl: 0.2"), 8, "cfl: 0.3");
+  { std::ofstream(file) << text; }
+  const Result r = run("'" + file + "' --check", dir);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("key 'numerics.cfl': 0.3 is above the stability limit 0.25"), std::string::npos) << r.err;
+  // the limit itself is accepted
+  text.replace(text.find("cfl: 0.3"), 8, "cfl: 0.25");
+  { std::ofstream(file) << text; }
+  const Result ok = run("'" + file + "' --check", dir);
+  EXPECT_EQ(ok.rc, 0) << ok.err;
+}
+
+// The contact force of a flat wall, F(d) = K n/W(dp_avg)^n INT W^(n-1) |W'| d/r dA (contact.hpp), peaks at
+// d = 0.3985 dp for n = 4, cubic spline, h = 1.3 dp, and F_peak / F(0.45 dp) = 1.01515 (scipy quad +
+// bounded minimisation of the same integral, independent of the C++ midpoint sum).
+TEST(MethodLimits, ContactGapInsideTheForcePeakIsRefused) {
+  const std::string dir = work_dir("limit_contact_gap");
+  const std::string file = dir + "/case.yaml";
+  { std::ofstream(file) << kBase << "contact: {exponent: 4, gap: 0.3, design_pressure: 1000}\n"; }
+  const Result r = run("'" + file + "' --check", dir);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("key 'contact.gap': 0.3 dp is not beyond the peak"), std::string::npos) << r.err;
+  EXPECT_NEAR(number_after(r.err, "peak of the contact force at "), 0.3985, 0.002) << r.err;
+  EXPECT_NE(r.err.find("passes through the structure"), std::string::npos) << r.err;
+}
+
+TEST(MethodLimits, ContactLayerTooSoftForTheWaterDepthIsWarned) {
+  const std::string dir = work_dir("limit_contact_soft");
+  const std::string file = dir + "/case.yaml";
+  // 0.1 m of water: rho g H = 981 Pa at the bottom; a layer set to hold 500 Pa at 0.45 dp holds at most
+  // 500 x 1.01515 = 507.6 Pa anywhere.
+  { std::ofstream(file) << kBase << "contact: {exponent: 4, gap: 0.45, design_pressure: 500}\n"; }
+  const Result r = run("'" + file + "' --check", dir);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_NEAR(number_after(r.err, "the layer holds at most "), 507.6, 1.0) << r.err;
+  EXPECT_NEAR(number_after(r.err, "rho0 g H = "), 981, 30) << r.err;  // H: the box, give or take dp/2
+  EXPECT_NE(r.out.find("holds up to 507"), std::string::npos) << r.out;
+  // a stiff enough layer is not warned about
+  { std::ofstream(file) << kBase << "contact: {exponent: 4, gap: 0.45, design_pressure: 2000}\n"; }
+  const Result stiff = run("'" + file + "' --check", dir);
+  EXPECT_EQ(stiff.rc, 0) << stiff.err;
+  EXPECT_EQ(stiff.err.find("holds at most"), std::string::npos) << stiff.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Sph, BadCaseFile, ::testing::ValuesIn(bad_cases()),

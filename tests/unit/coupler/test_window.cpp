@@ -44,3 +44,26 @@ TEST(Window, TimesComeFromTicks) {
   EXPECT_EQ(w.t_end(), SimClock::seconds(w.t_ticks + w.dt_ticks));
   EXPECT_DOUBLE_EQ(w.dt(), 0.1);
 }
+
+// n_sub past the FE's stability: a window whose sub-steps would exceed dt_fe is named, with dt, n_sub
+// and dt_fe, so that the FE program stops instead of integrating past its stable step.
+TEST(Window, SubStepLongerThanTheFeStableStepIsNamed) {
+  Window w;
+  w.index = 12;
+  w.t_ticks = 0;
+  w.dt_ticks = 100'000'000;  // 1e-4 s
+  w.n_sub = 4;               // sub-steps of 2.5e-5 s
+  EXPECT_EQ(w.sub_step_violation(2.5000001e-5), "");
+  EXPECT_EQ(w.sub_step_violation(3e-5), "");
+  const std::string m = w.sub_step_violation(2e-5);
+  EXPECT_NE(m.find("window 12"), std::string::npos) << m;
+  EXPECT_NE(m.find("dt/n_sub = 2.5e-05 s"), std::string::npos) << m;
+  EXPECT_NE(m.find("dt = 0.0001 s"), std::string::npos) << m;
+  EXPECT_NE(m.find("n_sub = 4"), std::string::npos) << m;
+  EXPECT_NE(m.find("dt_fe = 2e-05 s"), std::string::npos) << m;
+  // uneven split: the longest sub-step is one tick longer than dt / n_sub
+  w.dt_ticks = 10;
+  w.n_sub = 3;
+  EXPECT_NE(w.sub_step_violation(3.5e-12), "");  // 3 ticks < 4
+  EXPECT_EQ(w.sub_step_violation(4.5e-12), "");
+}

@@ -63,6 +63,11 @@ struct SurgeFrontAnalysis {
   Real z_at_t2_low = 2.45, z_at_t2_high = 2.70;
 };
 
+/// The largest `numerics.cfl` the loader accepts: the stability limit of the time step
+/// dt = cfl min(h / (c0 + |v|max), sqrt(h / |a|max)) with this integrator (case_config.cpp has the source
+/// and the measurement).
+inline constexpr Real kCflStabilityLimit = 0.25;
+
 struct SphCase {
   std::string file, name;
   int dim = 2;
@@ -73,7 +78,7 @@ struct SphCase {
   Real delta = 0.1;    ///< density-diffusion coefficient (Molteni & Colagrossi 2009)
   // numerics
   KernelType kernel = KernelType::cubic_spline;
-  Real dp = 0.01, h_over_dp = 1.3, cfl = 0.2;
+  Real dp = 0.01, h_over_dp = 1.3, cfl = 0.2;  ///< cfl in (0, kCflStabilityLimit]
   Real wall_viscosity = 1.0;  ///< factor on alpha for fluid-wall pairs (1: as fluid-fluid, DualSPHysics default; 0: free slip)
   // time
   Real t_end = 1, output_interval = 0.01, fields_interval = 0.05, restart_interval = 0;
@@ -88,6 +93,9 @@ struct SphCase {
   HydrostaticAnalysis hydrostatic;
   SurgeFrontAnalysis surge_front;
   ContactSettings contact;  ///< particle-node contact (coupled runs)
+  ContactCapacity contact_capacity;  ///< what the contact layer can hold (when contact.enabled)
+  /// Settings that load but may fail at run time (printed by --check and at the start of a run).
+  std::vector<std::string> warnings;
   bool coupled = false;     ///< the case has a `structure:` section: run under the coupler
 
   Real h() const { return h_over_dp * dp; }

@@ -40,6 +40,16 @@ ContactSettings parse_contact(const common::CaseNode& root, Real dp);
 /// at the body's pressure puts the particles where the continuum boundary of the fluid is.
 Real contact_stiffness_for_gap(KernelType kernel, int dim, Real h, Real dp, const ContactSettings& s);
 
+/// What the layer can hold against a flat, densely noded wall (the F(d) above, with K = s.stiffness):
+/// F rises from 0 at d = 0 (the wall-normal part of grad W vanishes there) to a peak and falls to 0 at
+/// 2h. A particle is held stably only beyond the peak (closer in, a push feels less force and it passes
+/// through the structure), and no pressure above F_peak / dp^(D-1) can be held anywhere.
+struct ContactCapacity {
+  Real peak_distance = 0;  ///< d at the peak of F [m]
+  Real max_pressure = 0;   ///< F_peak / dp^(D-1) [Pa]
+};
+ContactCapacity contact_layer_capacity(KernelType kernel, int dim, Real h, Real dp, const ContactSettings& s);
+
 /// Interface nodes as the coupler sends them (positions, velocities, volumes), and the contact force
 /// the fluid exerts on each (the output of the SPH step).
 template <int D>

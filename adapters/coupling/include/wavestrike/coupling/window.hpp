@@ -44,6 +44,11 @@ struct Window {
   std::int64_t sub_step_end_ticks(int k) const;
   /// Length in seconds of FE sub-step k (0 <= k < n_sub). Each is <= the dt_fe the FE proposed.
   double sub_step_dt(int k) const;
+  /// Empty when every sub-step is <= dt_fe (floored to ticks, as the coupler plans it); else why not:
+  /// "window W: FE sub-step dt/n_sub = ... s (dt = ... s, n_sub = N) exceeds the FE stable step dt_fe = ... s".
+  /// The coupler's schedule never sends such a window (a fixed n_sub shortens the window to n_sub dt_fe);
+  /// an FE program checks it anyway before it steps, because past dt_fe its explicit integration diverges.
+  std::string sub_step_violation(double dt_fe) const;
 };
 
 /// What the coupler sends SPH at the start of a window: the interface nodes at t, from the FE.
