@@ -4,8 +4,8 @@
   /usr/bin/python3 scripts/plot_sweep.py OUT/sweep.csv [--out OUT/sweep.png] [--metric NAME ...]
 
 Left: each chosen metric's error |value - reference| (the column NAME_error, in the metric's unit) against
-the run's wall time, log axes, one point per finished run labelled with its parameter values (filled: the
-metric passes its tolerance; open: it does not). Right: the stability map, the parameter grid coloured by
+the run's wall time, log axes, one point per finished run (colour: the first parameter's value; marker:
+the others'; filled: the metric passes its tolerance, open: it does not). Right: the stability map, the parameter grid coloured by
 the run's status (ok / failed / refused by --check / timeout) with the failure reason abbreviated in the
 cell. The parameters come from sweep.json next to the csv (tied keys are one axis, named by the first
 key); without it every column before `run` is one parameter.
@@ -21,6 +21,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import NullFormatter, ScalarFormatter  # noqa: E402
 
@@ -93,8 +94,12 @@ def main():
     fig = plt.figure(figsize=(5.2 * n_left + 5.5, 4.6))
     gs = fig.add_gridspec(1, n_left + 1, width_ratios=[1.0] * n_left + [1.05])
 
-    def label(row):
-        return ", ".join(f"{short[p]} {fmt_value(row[p])}" for p in params)
+    def levels(p):
+        seen = []
+        for r in rows:
+            if r[p] not in seen:
+                seen.append(r[p])
+        return seen
 
     for k, m in enumerate(metrics or [None]):
         ax = fig.add_subplot(gs[0, k])
@@ -106,18 +111,36 @@ def main():
         for r in rows:
             if r["status"] != "ok" or r.get(m + "_error", "") == "":
                 continue
-            pts.append((float(r["wall_s"]), float(r[m + "_error"]), r.get(m + "_pass", "") == "true", label(r)))
+            pts.append((float(r["wall_s"]), float(r[m + "_error"]), r.get(m + "_pass", "") == "true", r))
         if not pts:
             ax.text(0.5, 0.5, f"{m}: no finished run", ha="center", va="center", transform=ax.transAxes)
             continue
         positive = [e for _, e, _, _ in pts if e > 0]
         floor = min(positive) / 10 if positive else 1e-12
-        for w, e, ok, text in pts:
-            y = max(e, floor)
-            ax.scatter([w], [y], s=46, zorder=3, facecolors="C0" if ok else "none", edgecolors="C0", linewidths=1.5)
-            ax.annotate(text, (w, y), textcoords="offset points", xytext=(5, 4), fontsize=7)
+        # colour: the first parameter's level; marker: the other parameters' combination
+        first_levels = levels(params[0])
+        other_keys = []
+        for _, _, _, r in pts:
+            key = tuple(r[p] for p in params[1:])
+            if key not in other_keys:
+                other_keys.append(key)
+        markers = "os^Dv<>PXh*"
+        for w, e, ok, r in pts:
+            colour = f"C{first_levels.index(r[params[0]]) % 10}"
+            marker = markers[other_keys.index(tuple(r[p] for p in params[1:])) % len(markers)]
+            ax.scatter([w], [max(e, floor)], s=52, zorder=3, marker=marker, facecolors=colour if ok else "none",
+                       edgecolors=colour, linewidths=1.6)
+        shown = {r[params[0]] for _, _, _, r in pts}
+        handles = [Line2D([], [], ls="", marker="o", color=f"C{i % 10}", label=f"{short[params[0]]} {fmt_value(v)}")
+                   for i, v in enumerate(first_levels) if v in shown]
+        if params[1:]:
+            handles += [Line2D([], [], ls="", marker=markers[i % len(markers)], color="0.3", mfc="none",
+                               label=", ".join(f"{short[p]} {fmt_value(v)}" for p, v in zip(params[1:], key)))
+                        for i, key in enumerate(other_keys)]
+        handles += [Line2D([], [], ls="", marker="o", color="0.3", label="filled: within tolerance"),
+                    Line2D([], [], ls="", marker="o", color="0.3", mfc="none", label="open: outside tolerance")]
         walls = [w for w, _, _, _ in pts if w > 0]
-        if walls and max(walls) / min(walls) > 3:
+        if walls and max(walls) / min(walls) > 20:
             ax.set_xscale("log")
             ax.xaxis.set_minor_formatter(NullFormatter())
             ax.xaxis.set_major_formatter(ScalarFormatter())
@@ -128,20 +151,11 @@ def main():
         ax.set_ylabel(f"|{m} - reference|")
         ax.set_title(f"{m}: error against wall time", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-        ax.margins(x=0.25, y=0.2)
-        ax.scatter([], [], facecolors="C0", edgecolors="C0", label="within tolerance")
-        ax.scatter([], [], facecolors="none", edgecolors="C0", label="outside tolerance")
-        ax.legend(fontsize=7, loc="best")
+        ax.margins(x=0.15, y=0.15)
+        ax.legend(handles=handles, fontsize=7, loc="best", framealpha=0.85)
 
     # ---- stability map: x = the first parameter, y = the combinations of the others ----
     ax = fig.add_subplot(gs[0, n_left])
-
-    def levels(p):
-        seen = []
-        for r in rows:
-            if r[p] not in seen:
-                seen.append(r[p])
-        return seen
 
     xs = levels(params[0])
     others = params[1:]
@@ -171,7 +185,7 @@ def main():
     present = sorted({r["status"] for r in rows}, key=lambda s: list(STATUS_COLOUR).index(s) if s in STATUS_COLOUR else 9)
     ax.legend(handles=[Patch(facecolor=STATUS_COLOUR.get(s, "#cccccc"), label=s) for s in present], fontsize=7,
               loc="upper left", bbox_to_anchor=(1.0, 1.0))
-    ax.set_aspect("auto")
+    ax.set_box_aspect(min(1.0, max(0.3, len(ys) / len(xs))))  # a one-parameter sweep is a strip
     fig.suptitle(f"wavestrike sweep {case}".strip(), fontsize=11)
     fig.tight_layout()
     fig.savefig(out, dpi=110)

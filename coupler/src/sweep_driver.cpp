@@ -206,7 +206,12 @@ int run_sweep(const Options& o) {
       if (in) {
         records[i] = RunRecord::from_json(nlohmann::json::parse(in));
       } else {
-        records[i] = record_of(dir, 0, 0, false, o.timeout_s);
+        // The run ended after the sweep was stopped: its summary has the status (and a coupled one the code).
+        std::ifstream sin(dir / "summary.json");
+        const auto summary = nlohmann::json::parse(sin, nullptr, false);
+        const bool ok = summary.is_object() && summary.value("status", "") == "ok";
+        const int code = ok ? 0 : summary.is_object() ? summary.value("exit_code", common::kExitRunFailed) : 3;
+        records[i] = record_of(dir, code, 0, false, o.timeout_s);
         common::write_text_atomic((dir / "sweep_run.json").string(), records[i].to_json().dump(2) + "\n");
       }
       ++kept;

@@ -144,10 +144,16 @@ TEST(Sweep, GridWithAFailingSettingThenResume) {
   const fs::path interrupted = out / "particle_spacing-0.0071438_min_dt_ratio-0.001";
   fs::remove(interrupted / "sweep_run.json");
   fs::remove(interrupted / "summary.json");
+  // A run that ended (summary.json written) after the sweep was stopped, before its record: kept, as failed.
+  const fs::path ended = out / "particle_spacing-0.005715_min_dt_ratio-0.99";
+  fs::remove(ended / "sweep_run.json");
   r = sweep(args, "grid3");
   ASSERT_EQ(r.code, 0) << r.log;
   EXPECT_NE(r.log.find("4 runs (1 run now, 3 kept from before), 2 ok"), std::string::npos) << r.log;
   EXPECT_TRUE(fs::exists(interrupted / "summary.json"));
+  const auto again = read_csv(out / "sweep.csv");
+  ASSERT_EQ(again.size(), rows.size());
+  EXPECT_EQ(again[2], rows[2]);  // the failed run read back from its summary: same status, reason, code
 }
 
 TEST(Sweep, AnAbsentKeyIsRefusedBeforeAnythingRuns) {
