@@ -95,8 +95,12 @@ TEST(RunFailure, DensityOutOfItsBandStopsTheRun) {
                                                 "{min: [0, 0.05], max: [0.05715, 0.1]}"));
   EXPECT_EQ(r.code, 3) << r.log;
   EXPECT_NE(r.log.find("density"), std::string::npos) << r.log;
+  // the message names the band and the time-step setting with its limit (a sweep's failure reason)
+  EXPECT_NE(r.log.find("(checks.density_band)"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("(numerics.cfl = 0.2, limit 0.25)"), std::string::npos) << r.log;
   ASSERT_TRUE(r.summary.is_object());
   EXPECT_EQ(r.summary.value("status", ""), "failed");
+  EXPECT_NE(r.summary["failure"]["reason"].get<std::string>().find("checks.density_band"), std::string::npos);
   EXPECT_GE(r.summary["failure"]["particle"].get<long long>(), 0);
   expect_failure_files("density_band");
 }
