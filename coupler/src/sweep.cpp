@@ -164,9 +164,18 @@ std::string run_name(const std::vector<Parameter>& params, const std::vector<std
   for (const auto& p : params) ++uses[short_name(p.keys.front())];
   std::string name;
   for (std::size_t i = 0; i < params.size(); ++i) {
-    const std::string& key = params[i].keys.front();
+    const Parameter& p = params[i];
+    const std::string& key = p.keys.front();
     const std::string label = uses[short_name(key)] > 1 ? key : short_name(key);
-    name += (name.empty() ? "" : "_") + safe(label) + "-" + safe(params[i].levels.at(level.at(i)).front());
+    // Tied keys are named by the first key's value, or by all values where the first does not tell the
+    // levels apart.
+    std::set<std::string> firsts;
+    for (const auto& l : p.levels) firsts.insert(l.front());
+    const auto& values = p.levels.at(level.at(i));
+    std::string value = values.front();
+    if (firsts.size() < p.levels.size())
+      for (std::size_t k = 1; k < values.size(); ++k) value += "-" + values[k];
+    name += (name.empty() ? "" : "_") + safe(label) + "-" + safe(value);
   }
   return name.empty() ? "base" : name;
 }
@@ -345,7 +354,7 @@ std::string failure_reason(const std::string& run_dir, int exit_code, const std:
   }
   // The log: the most specific line wins (a coupled job's reason, a rejected key, an error line).
   static const std::regex level(R"(^\[[^\]]+\] (error|critical|warning): )");
-  std::string coupling, key_error, error_line;
+  std::string coupling, key_error, mpirun, error_line;
   std::istringstream in(log_text);
   std::string line;
   while (std::getline(in, line)) {
@@ -359,11 +368,14 @@ std::string failure_reason(const std::string& run_dir, int exit_code, const std:
       coupling = text.substr(p + 21);
     else if (text.find(": key '") != std::string::npos && key_error.empty())
       key_error = text;
+    else if (auto q = text.find("mpirun noticed that "); q != std::string::npos && mpirun.empty())
+      mpirun = text.substr(q + 20);  // a killed process: "process rank 2 ... exited on signal 9 (Killed). [rank 2 = fe]"
     else if (is_error && error_line.empty())
       error_line = text;
   }
   if (!coupling.empty()) return coupling;
   if (!key_error.empty()) return key_error;
+  if (!mpirun.empty()) return mpirun;
   if (!error_line.empty()) return error_line;
   return fmt::format("exit code {}", exit_code);
 }

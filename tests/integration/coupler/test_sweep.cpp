@@ -205,3 +205,39 @@ TEST(Sweep, ARunPastItsTimeoutIsStoppedAndRecorded) {
   r = sweep(args, "timeout2");
   EXPECT_NE(r.log.find("(0 run now, 1 kept from before)"), std::string::npos) << r.log;
 }
+
+// A coupled case (the fake participants, ~1-2 s a job): the metrics come from the participants'
+// summaries, and a failed job's reason from the coupling library's line or mpirun's.
+TEST(Sweep, CoupledJobsWithFailuresInjectedByTheFakeFe) {
+  const fs::path out = kRoot / "coupled";
+  fs::remove_all(out);
+  const std::string c = std::string(WAVESTRIKE_SOURCE_DIR) + "/tests/integration/coupler/cases/fake_coupled.yaml";
+  const Result r = sweep(c + " --vary coupling.n_sub=auto,3"
+                             " --vary +structure.fake.fault.window,+structure.fake.fault.mode=100000:abort,5:abort,5:kill"
+                             " --sph-program " WAVESTRIKE_FAKE_SPH_EXE " --cores 2 --timeout 60 --no-plot --out " +
+                             out.string(),
+                         "coupled");
+  ASSERT_EQ(r.code, 0) << r.log;
+  const auto rows = read_csv(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 7u);
+  const auto& h = rows[0];
+  const std::size_t status = column(h, "status"), reason = column(h, "reason"), code = column(h, "exit_code"),
+                    work = column(h, "contact_work"), mode = column(h, "structure.fake.fault.mode"),
+                    window = column(h, "structure.fake.fault.window");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    if (row[window] == "100000") {  // never reached: no fault
+      EXPECT_EQ(row[status], "ok") << row[reason];
+      EXPECT_FALSE(row[work].empty());
+    } else if (row[mode] == "abort") {
+      EXPECT_EQ(row[status], "failed");
+      EXPECT_EQ(row[reason], "fe rank 0, window 5: fault injected by the test case (fake fe, mode abort)");
+    } else {
+      EXPECT_EQ(row[status], "failed");
+      EXPECT_EQ(row[code], "137");
+      EXPECT_NE(row[reason].find("exited on signal 9"), std::string::npos) << row[reason];
+      EXPECT_NE(row[reason].find("= fe]"), std::string::npos) << row[reason];
+    }
+  }
+  EXPECT_TRUE(fs::exists(out / "n_sub-3_window-5-kill" / "case.yaml"));
+}

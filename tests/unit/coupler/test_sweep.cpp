@@ -58,6 +58,9 @@ TEST(Sweep, RunNamesAreSafeAndDistinct) {
   EXPECT_EQ(run_name(same, {0, 0}), "a.gap-1_b.gap-2");
   // a list index is named with its list
   EXPECT_EQ(run_name({parse_vary("walls.0=3")}, {0}), "walls.0-3");
+  // tied keys: the first key's value names the level, or all values where the first repeats
+  EXPECT_EQ(run_name({parse_vary("a.dp,b.dp_avg=0.1:0.1,0.05:0.05")}, {1}), "dp-0.05");
+  EXPECT_EQ(run_name({parse_vary("f.window,f.mode=5:abort,5:kill")}, {1}), "window-5-kill");
 }
 
 namespace {
@@ -153,6 +156,10 @@ TEST(Sweep, FailureReasonPrefersTheSummaryThenTheMostSpecificLogLine) {
                            "[wavestrike-sph] error: x\nwavestrike-coupling: fe rank 0, window 5: sub-step too long\n"),
             "fe rank 0, window 5: sub-step too long");
   EXPECT_EQ(failure_reason(dir.string(), 137, "nothing useful\n"), "exit code 137");
+  EXPECT_EQ(failure_reason(dir.string(), 137,
+                           "mpirun noticed that process rank 2 with PID 0 on node vm exited on signal 9 (Killed). "
+                           "[rank 2 = fe]\n"),
+            "process rank 2 with PID 0 on node vm exited on signal 9 (Killed). [rank 2 = fe]");
   std::ofstream(dir / "sph" / "summary.json") << R"({"status": "failed", "failure": {"reason": "density out"}})";
   EXPECT_EQ(failure_reason(dir.string(), 3, log), "density out");
   fs::remove_all(dir);
