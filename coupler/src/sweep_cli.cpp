@@ -31,6 +31,7 @@ CLI::App* add_command(CLI::App& app, Options& o) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--sph-program", o.sph_program, "wavestrike run --sph-program (tests)");
   cmd->add_option("--plot-script", o.plot_script, "the script that draws sweep.png");
+  cmd->add_flag("--dry-run", o.dry_run, "list the runs (kept from before, or to run) and write nothing");
   cmd->add_flag_callback("--no-plot", [&o]() { o.plot = false; }, "do not draw sweep.png");
   return cmd;
 }

@@ -161,6 +161,16 @@ int run_sweep(const Options& o) {
   }
 
   const fs::path out(o.out_dir);
+  if (o.dry_run) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const fs::path dir = out / names[i];
+      const bool kept = is_finished(dir.string(), o.timeout_s) && fs::exists(dir / "case.yaml") &&
+                        read_text(dir / "case.yaml") == texts[i];
+      std::printf("%s  %s  %s run %s --out %s\n", names[i].c_str(), kept ? "kept" : "to run", o.launcher.c_str(),
+                  (dir / "case.yaml").c_str(), dir.c_str());
+    }
+    return 0;
+  }
   try {
     common::make_output_dir(o.out_dir);
     nlohmann::json meta{{"case", fs::absolute(o.case_file).string()}, {"metrics", o.metrics}, {"timeout_s", o.timeout_s}};

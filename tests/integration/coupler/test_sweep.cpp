@@ -140,6 +140,14 @@ TEST(Sweep, GridWithAFailingSettingThenResume) {
   EXPECT_EQ(fs::last_write_time(kept_log), mtime);
   EXPECT_EQ(read_csv(out / "sweep.csv"), rows);
 
+  // --dry-run lists the runs and what a resume would do, and writes nothing
+  const Result dry = sweep(args + " --dry-run", "grid_dry");
+  EXPECT_EQ(dry.code, 0) << dry.log;
+  EXPECT_NE(dry.log.find("particle_spacing-0.0071438_min_dt_ratio-0.99  kept"), std::string::npos) << dry.log;
+  const Result dry_new = sweep(c.string() + " --vary numerics.cfl=0.1 --dry-run --out " + (kRoot / "dry").string(), "dry");
+  EXPECT_NE(dry_new.log.find("cfl-0.1  to run"), std::string::npos) << dry_new.log;
+  EXPECT_FALSE(fs::exists(kRoot / "dry"));
+
   // A run interrupted before it wrote its result (no sweep_run.json, no summary.json) is run again.
   const fs::path interrupted = out / "particle_spacing-0.0071438_min_dt_ratio-0.001";
   fs::remove(interrupted / "sweep_run.json");

@@ -107,6 +107,7 @@ struct Options {
   int sph_ranks = 1;
   std::string sph_program;  ///< passed to `wavestrike run --sph-program` when set
   bool plot = true;
+  bool dry_run = false;      ///< list the runs (kept or to run) and the command of each; write nothing
   std::string launcher;      ///< the `wavestrike` program (the sweep's own executable)
   std::string plot_script;   ///< scripts/plot_sweep.py
 };
