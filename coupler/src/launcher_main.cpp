@@ -24,6 +24,7 @@
 #include "wavestrike/coupler/coupling_case.hpp"
 #include "wavestrike/coupler/launch_plan.hpp"
 #include "wavestrike/coupler/run_summary.hpp"
+#include "wavestrike/coupler/sweep.hpp"
 
 namespace {
 using namespace wavestrike;
@@ -181,7 +182,18 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--resume", o.resume_dir,
                       "go on with an earlier job's transient from its last periodic restart (its output folder: "
                       "sph/restart.h5, fe/restart.h5, written every coupling.restart_interval); write into a new --out");
-  CLI11_PARSE(app, argc, argv);
+  coupler::sweep::Options sweep_options;
+  auto* sweep_cmd = coupler::sweep::add_command(app, sweep_options);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints the help or the error
+    return rc == 0 ? 0 : common::kExitBadInput;  // a bad command line is bad input: exit 2, as every program
+  }
+  if (sweep_cmd->parsed()) {
+    sweep_options.launcher = own_dir() + "/wavestrike";
+    return coupler::sweep::run_sweep(sweep_options);
+  }
 
   o.bin_dir = own_dir();
   o.as_root = geteuid() == 0;
