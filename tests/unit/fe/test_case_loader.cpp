@@ -133,7 +133,9 @@ TEST(CaseLoader, CoupledStructureRepeatingASharedKeyWithAnotherValueNamesBothLin
     EXPECT_EQ(e.key(), "structure.time.end");
     EXPECT_NE(std::string(e.what()).find("'time.end' = 0.25 at line 4"), std::string::npos) << e.what();
   }
+}
 
+namespace {
 // A case in a temporary folder beside a reference CSV (rms_error metrics and plots read it on load).
 std::string case_dir_with_csv(const std::string& csv) {
   const auto dir = std::filesystem::temp_directory_path() /
