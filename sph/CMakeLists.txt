@@ -6,6 +6,7 @@ add_library(wavestrike_sph
   src/contact.cpp
   src/geometry.cpp
   src/particle_frame.cpp
+  src/probes.cpp
   src/restart_io.cpp
   src/run.cpp
   src/solver.cpp)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -17,6 +18,7 @@
 #include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/coupling/participant.hpp"
 #include "wavestrike/sph/particle_frame.hpp"
+#include "wavestrike/sph/probes.hpp"
 #include "wavestrike/sph/restart_io.hpp"
 #include "wavestrike/sph/solver.hpp"
 
@@ -61,9 +63,11 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
 
   std::optional<common::HistoryWriter> history;
   std::optional<common::FieldSeriesWriter> fields;
+  // Probes sample the transient only (the clock restarts at 0 after the relaxation): built when it starts.
+  std::optional<ProbeSet<D>> probes;
   if (root) {
-    history.emplace(opt.out_dir + "/history.csv",
-                    std::vector<common::HistoryWriter::Column>{{"t", "s"}, {"phase", "0 relaxation 1 transient"},
+    std::vector<common::HistoryWriter::Column> probe_columns = ProbeSet<D>(c, *solver).columns();
+    std::vector<common::HistoryWriter::Column> columns{{"t", "s"}, {"phase", "0 relaxation 1 transient"},
                                                                {"kinetic_energy", D == 2 ? "J/m" : "J"},
                                                                {"contact_force_x", D == 2 ? "N/m" : "N"},
                                                                {"contact_force_y", D == 2 ? "N/m" : "N"},
@@ -71,7 +75,9 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                                                                {"contact_work_fluid", D == 2 ? "J/m" : "J"},
                                                                {"fluid_momentum_x", D == 2 ? "kg/s" : "kg m/s"},
                                                                {"fluid_momentum_y", D == 2 ? "kg/s" : "kg m/s"},
-                                                               {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"}});
+                                                               {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"}};
+    columns.insert(columns.end(), probe_columns.begin(), probe_columns.end());
+    history.emplace(opt.out_dir + "/history.csv", columns);
     fields.emplace(opt.out_dir, "particles");
     fields->write(particle_frame(*solver));
   }
@@ -93,6 +99,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   struct PendingRow {
     std::array<double, 10> values;
     bool ends_relaxation;  // the relaxation's last row: its force and energy are the relaxed state's
+    std::vector<double> probe_values;  // NaN in the relaxation
   };
   std::optional<PendingRow> pending_row;
   Vec<D> sent_total = Vec<D>::Zero();  // total force sent in the last window (the final row's force)
@@ -120,7 +127,9 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     row[3] = total[0];
     row[4] = total[1];
     row[5] = D == 3 ? total[D - 1] : 0.0;
-    history->row(std::vector<double>(row.begin(), row.end()));
+    std::vector<double> values(row.begin(), row.end());
+    values.insert(values.end(), pending.probe_values.begin(), pending.probe_values.end());
+    history->row(values);
   };
   while (auto st = part.receive_interface()) {
     if (st->phase != phase) {  // relaxation ended: the fluid starts the transient at rest, at t = 0
@@ -152,6 +161,11 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
       pending_row.reset();
       dt_sph = solver->stable_time_step();
     }
+    if (root && phase == Phase::transient && !probes) {
+      probes.emplace(c, *solver);
+      probes->open_probe_file(opt.out_dir);
+      probes->sample(*solver, /*all=*/true);
+    }
     const coupling::Window w = part.send_forces(forces, dt_sph, work_previous);
     if (!root) {
       work_previous = 0;
@@ -167,6 +181,8 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     }
     ++windows;
     particle_steps += solver->particles().size();
+    // The coupler owns the schedule: a probe samples at the first window end at or after its due time.
+    if (probes) probes->sample(*solver);
     if (w.write_output) fields->write(particle_frame(*solver));
     if (w.write_restart) {
       write_restart<D>(*solver, opt.out_dir + "/relaxed.h5", "relaxed");
@@ -180,7 +196,9 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
       if (pp.is_fluid(i)) momentum += pp.mass[i] * pp.v[i];
     pending_row = PendingRow{{solver->clock().time(), phase == Phase::relaxation ? 0.0 : 1.0, solver->kinetic_energy(),
                               0.0, 0.0, 0.0, work_total, momentum[0], momentum[1], D == 3 ? momentum[D - 1] : 0.0},
-                             phase == Phase::relaxation && w.ends_phase};
+                             phase == Phase::relaxation && w.ends_phase,
+                             probes ? probes->values(*solver)
+                                    : std::vector<double>(c.probes.size(), std::numeric_limits<double>::quiet_NaN())};
   }
   // The last row: no nodes come after the end, so it takes the force of the last window's start.
   if (root && pending_row) write_row(*pending_row, sent_total);
@@ -211,8 +229,15 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                              {"kinetic_energy_over_peak", relaxation_peak_ke > 0 ? relaxation_end->first / relaxation_peak_ke : 0.0},
                              {"contact_force", f}};
     }
-    s["metrics"] = nlohmann::json::object();
+    nlohmann::json plots = nlohmann::json::array();
+    const auto metrics = probes ? probes->metrics(c.name, plots) : std::vector<common::Metric>{};
+    s["metrics"] = common::metrics_to_json(metrics);
+    bool all_pass = true;
+    for (const auto& m : metrics) all_pass = all_pass && m.pass;
+    if (!metrics.empty()) s["metrics_pass"] = all_pass;
+    if (!plots.empty()) s["plots"] = plots;
     common::write_text_atomic(opt.out_dir + "/summary.json", s.dump(2) + "\n");
+    if (opt.plots && !plots.empty()) common::render_plots(opt.out_dir);
   }
   part.finalize(work_previous);
   return 0;

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <set>
+
+#include "wavestrike/common/run_output.hpp"
 
 namespace wavestrike::sph {
 
@@ -130,6 +133,146 @@ WallMotion parse_motion(const CaseNode& m, const std::string& name, int dim) {
   return w;
 }
 
+std::string parse_component(const CaseNode& n, int dim) {
+  const std::string comp = n.choice_or("component", "magnitude", {"x", "y", "z", "magnitude"});
+  if (comp == "z" && dim == 2) n.fail("component", "'z' is not a component in 2D (y points up)");
+  return comp;
+}
+
+ProbeSpec parse_probe(const CaseNode& n, const SphCase& c) {
+  const int dim = c.dim;
+  if (!n.is_map()) n.fail_here("expected a probe: {name, type, ...}");
+  ProbeSpec p;
+  p.name = n.text("name");
+  if (p.name.empty() || p.name == "t" || p.name.find_first_of(" ,[]\"") != std::string::npos)
+    n.fail("name", "a probe name is a non-empty word without spaces, commas or brackets, and not 't'");
+  const std::string type = n.choice("type", {"pressure", "wave_gauge", "velocity", "force"});
+  std::vector<std::string> keys{"name", "type", "interval", "every_step"};
+  if (type == "pressure") {
+    p.type = ProbeSpec::Type::pressure;
+    keys.insert(keys.end(), {"position", "sensor"});
+  } else if (type == "velocity") {
+    p.type = ProbeSpec::Type::velocity;
+    keys.insert(keys.end(), {"position", "component"});
+  } else if (type == "wave_gauge") {
+    p.type = ProbeSpec::Type::wave_gauge;
+    keys.insert(keys.end(), {"position", "z_min", "z_max", "still_water_level"});
+  } else {
+    p.type = ProbeSpec::Type::force;
+    keys.insert(keys.end(), {"wall", "component"});
+  }
+  n.allow_keys(keys);
+  if (p.type == ProbeSpec::Type::pressure || p.type == ProbeSpec::Type::velocity) p.position = vec3(n, "position", dim);
+  if (p.type == ProbeSpec::Type::velocity || p.type == ProbeSpec::Type::force) p.component = parse_component(n, dim);
+  if (p.type == ProbeSpec::Type::pressure) {
+    if (auto sn = n.optional_map("sensor")) {
+      sn->allow_keys({"diameter", "normal"});
+      p.sensor_diameter = sn->real("diameter", Bounds::positive());
+      p.normal = vec3(*sn, "normal", dim);
+      Real len = 0;
+      for (int d = 0; d < dim; ++d) len += p.normal[d] * p.normal[d];
+      if (!(len > 0)) sn->fail("normal", "the sensor normal must not be zero");
+      for (int d = 0; d < dim; ++d) p.normal[d] /= std::sqrt(len);
+    }
+  }
+  if (p.type == ProbeSpec::Type::wave_gauge) {
+    // The vertical line at x (2D) or (x, y) (3D).
+    const auto v = n.reals("position", static_cast<std::size_t>(dim - 1));
+    for (int d = 0; d < dim - 1; ++d) p.position[d] = v[d];
+    if (n.has("z_min")) p.z_min = n.real("z_min");
+    if (n.has("z_max")) p.z_max = n.real("z_max");
+    if (p.z_min && p.z_max && !(*p.z_max > *p.z_min)) n.fail("z_max", "must exceed z_min");
+    p.still_water_level = n.real_or("still_water_level", 0.0);
+  }
+  if (p.type == ProbeSpec::Type::force) {
+    const std::string wall = n.text("wall");
+    std::string names;
+    for (std::size_t k = 0; k < c.walls.size(); ++k) {
+      if (c.walls[k].name == wall) p.wall = static_cast<int>(k);
+      if (!c.walls[k].name.empty()) names += (names.empty() ? "" : ", ") + c.walls[k].name;
+    }
+    if (p.wall < 0)
+      n.fail("wall", "no wall shape named '" + wall + "' (named walls: " + (names.empty() ? "none; give a wall `name:`" : names) + ")");
+  }
+  if (n.has("interval") && n.has("every_step")) n.fail("every_step", "give 'interval' or 'every_step', not both");
+  p.every_step = n.boolean_or("every_step", false);
+  p.interval = n.real_or("interval", c.output_interval, Bounds::non_negative());
+  if (p.interval == 0) p.every_step = true;
+  if (p.interval > c.t_end) n.fail("interval", "must not exceed time.end");
+  return p;
+}
+
+ProbeMetricSpec parse_probe_metric(const CaseNode& n, const SphCase& c) {
+  if (!n.is_map()) n.fail_here("expected a metric: {name, probe, kind, ...}");
+  n.allow_keys({"name", "probe", "kind", "time_scale", "value_scale", "window", "threshold", "peak_window", "smoothing",
+                "reference_data", "error", "reference", "tolerance", "relative_tolerance", "unit", "note"});
+  ProbeMetricSpec m;
+  m.name = n.text("name");
+  m.probe = n.text("probe");
+  for (std::size_t k = 0; k < c.probes.size(); ++k)
+    if (c.probes[k].name == m.probe) m.probe_index = static_cast<int>(k);
+  if (m.probe_index < 0) n.fail("probe", "unknown probe '" + m.probe + "' (defined under probes:)");
+  m.kind = n.choice("kind", {"final", "max", "min", "mean", "first_peak", "arrival_time", "rms_error"});
+  m.time_scale = n.real_or("time_scale", 1.0, Bounds::positive());
+  m.value_scale = n.real_or("value_scale", 1.0, Bounds::positive());
+  if (n.has("window")) {
+    const auto w = n.reals("window", 2);
+    if (!(w[1] > w[0])) n.fail("window", "expected [start, end] with end > start");
+    m.window_start = w[0];
+    m.window_end = w[1];
+  }
+  const bool needs_threshold = m.kind == "first_peak" || m.kind == "arrival_time";
+  if (needs_threshold) m.threshold = n.real("threshold");
+  else if (n.has("threshold")) n.fail("threshold", "only 'first_peak' and 'arrival_time' take a threshold");
+  if (n.has("peak_window") && m.kind != "first_peak") n.fail("peak_window", "only 'first_peak' takes a peak_window");
+  m.peak_window = n.real_or("peak_window", 0.0, Bounds::non_negative());
+  m.smoothing = n.real_or("smoothing", 0.0, Bounds::non_negative());
+  if (auto r = n.optional_map("reference_data")) {
+    r->allow_keys({"file", "time", "value"});
+    ReferenceSeries ref;
+    ref.file = r->resolve_path(r->text("file"));
+    if (!std::filesystem::exists(ref.file)) r->fail("file", "file not found: " + ref.file);
+    ref.time_column = r->text("time");
+    ref.value_column = r->text("value");
+    common::CsvTable table;
+    try {
+      table = common::CsvTable::read(ref.file);
+    } catch (const std::exception& e) {
+      r->fail("file", e.what());
+    }
+    std::vector<double> t;
+    try {
+      t = table.column(ref.time_column);
+    } catch (const std::exception& e) {
+      r->fail("time", e.what());
+    }
+    try {
+      (void)table.column(ref.value_column);
+    } catch (const std::exception& e) {
+      r->fail("value", e.what());
+    }
+    if (t.size() < 2) r->fail("file", "needs at least two rows");
+    for (std::size_t k = 1; k < t.size(); ++k)
+      if (!(t[k] > t[k - 1])) r->fail("time", "the time column of " + ref.file + " must increase strictly");
+    m.reference_data = ref;
+    m.error = n.choice_or("error", "absolute", {"absolute", "relative"});
+    if (n.has("reference")) n.fail("reference", "a metric with reference_data compares against it (its reference is 0)");
+    if (n.has("relative_tolerance")) n.fail("relative_tolerance", "with reference_data give 'tolerance' (of the error)");
+    m.reference = 0.0;
+  } else {
+    if (m.kind == "rms_error") n.fail("kind", "'rms_error' needs 'reference_data'");
+    if (n.has("error")) n.fail("error", "'error' needs 'reference_data'");
+    if (n.has("reference")) m.reference = n.real("reference");
+  }
+  if (n.has("tolerance")) m.tolerance = n.real("tolerance", Bounds::non_negative());
+  if (n.has("relative_tolerance")) m.relative_tolerance = n.real("relative_tolerance", Bounds::non_negative());
+  if (m.tolerance && m.relative_tolerance) n.fail("relative_tolerance", "give 'tolerance' or 'relative_tolerance'");
+  if ((m.tolerance || m.relative_tolerance) && !m.reference) n.fail("tolerance", "a tolerance needs a 'reference'");
+  m.unit = n.text_or("unit", "");
+  m.note = n.text_or("note", "");
+  return m;
+}
+
 }  // namespace
 
 std::array<Real, 3> WallMotion::displacement(Real t) const {
@@ -179,7 +322,8 @@ SphCase load_sph_case(const std::string& path) { return parse_sph_case(CaseNode:
 
 SphCase parse_sph_case(const CaseNode& root) {
   std::vector<std::string> top{"name",  "dimension", "time",   "fluid",  "numerics",
-                               "geometry", "motions", "relaxation", "checks", "analysis", "contact"};
+                               "geometry", "motions", "relaxation", "checks", "analysis", "contact",
+                               "probes", "metrics"};
   for (const auto& k : foreign_top_level_keys()) top.push_back(k);
   root.allow_keys(top);
 
@@ -240,7 +384,13 @@ SphCase parse_sph_case(const CaseNode& root) {
   if (geo.has("walls")) {
     for (const CaseNode& w : geo.sequence("walls")) {
       WallRegion r;
-      r.shape = parse_shape(w, dim, {"motion"});
+      r.shape = parse_shape(w, dim, {"motion", "name"});
+      if (w.has("name")) {
+        r.name = w.text("name");
+        if (r.name.empty()) w.fail("name", "must not be empty");
+        for (const auto& other : c.walls)
+          if (other.name == r.name) w.fail("name", "duplicate wall name '" + r.name + "'");
+      }
       if (w.has("motion")) {
         const std::string name = w.text("motion");
         int idx = -1;
@@ -272,11 +422,12 @@ SphCase parse_sph_case(const CaseNode& root) {
   if (auto an = root.optional_map("analysis")) {
     an->allow_keys({"hydrostatic", "surge_front"});
     if (auto h = an->optional_map("hydrostatic")) {
-      h->allow_keys({"l2_tolerance", "max_tolerance", "drift_tolerance_dp", "average_from"});
+      h->allow_keys({"l2_tolerance", "max_tolerance", "drift_tolerance_dp", "average_from", "probe_l2_tolerance"});
       c.hydrostatic.enabled = true;
       c.hydrostatic.l2_tolerance = h->real_or("l2_tolerance", 0.01, Bounds::positive());
       c.hydrostatic.max_tolerance = h->real_or("max_tolerance", 0.02, Bounds::positive());
       c.hydrostatic.drift_tolerance_dp = h->real_or("drift_tolerance_dp", 0.5, Bounds::positive());
+      c.hydrostatic.probe_l2_tolerance = h->real_or("probe_l2_tolerance", 0.01, Bounds::positive());
       c.hydrostatic.average_from = h->real_or("average_from", 0.8 * c.t_end, Bounds::non_negative());
       if (c.hydrostatic.average_from > c.t_end) h->fail("average_from", "must not exceed time.end");
     }
@@ -295,6 +446,22 @@ SphCase parse_sph_case(const CaseNode& root) {
       f.rms_tolerance = s->real_or("rms_tolerance", 0.30, Bounds::positive());
       f.z_at_t2_low = s->real_or("z_at_t2_low", 2.45);
       f.z_at_t2_high = s->real_or("z_at_t2_high", 2.70);
+    }
+  }
+
+  if (root.has("probes")) {
+    std::set<std::string> names;
+    for (const CaseNode& pn : root.sequence("probes")) {
+      c.probes.push_back(parse_probe(pn, c));
+      if (!names.insert(c.probes.back().name).second) pn.fail("name", "duplicate probe name '" + c.probes.back().name + "'");
+    }
+  }
+  if (root.has("metrics")) {
+    std::set<std::string> names;
+    for (const CaseNode& mn : root.sequence("metrics")) {
+      c.probe_metrics.push_back(parse_probe_metric(mn, c));
+      if (!names.insert(c.probe_metrics.back().name).second)
+        mn.fail("name", "duplicate metric name '" + c.probe_metrics.back().name + "'");
     }
   }
 

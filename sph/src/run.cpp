@@ -18,6 +18,7 @@
 #include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/sph/analysis.hpp"
 #include "wavestrike/sph/particle_frame.hpp"
+#include "wavestrike/sph/probes.hpp"
 #include "wavestrike/sph/restart_io.hpp"
 #include "wavestrike/sph/solver.hpp"
 
@@ -184,6 +185,9 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
                                                     {"max_velocity", "m/s"}, {"dt", "s"}};
     if (c.surge_front.enabled) cols.push_back({"front_x", "m"});
     if (c.hydrostatic.enabled) cols.push_back({"surface_level", "m"});
+    ProbeSet<D> probes(c, s);
+    for (const auto& col : probes.columns()) cols.push_back(col);
+    probes.open_probe_file(dir);
     common::HistoryWriter history(dir + "/history.csv", cols);
     std::vector<double> hist_t, hist_front, hist_surface;
 
@@ -239,9 +243,11 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
           ++p_samples;
         }
       }
+      for (double v : probes.values(s)) row.push_back(v);
       history.row(row);
     };
 
+    probes.sample(s, /*all=*/true);
     record();
     fields.write(particle_frame(s));
     // A last good state exists on disk from the first step on.
@@ -255,7 +261,10 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
       const std::int64_t t = s.clock().ticks();
       std::int64_t dt = SimClock::to_ticks_floor(s.stable_time_step());
       dt = std::min({dt, next_out - t, end_ticks - t});  // land exactly on output times
+      // ... and on probe sample times (a case without probes: INT64_MAX, its steps stay as they were)
+      dt = std::min(dt, probes.next_due_ticks() - t);
       s.step(dt);
+      probes.sample(s);
       ++steps_done;
       particle_steps += s.particles().size();
       const std::int64_t now = s.clock().ticks();
@@ -327,6 +336,23 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
       metrics.push_back({"pressure_max_error", linf, 0.0, h.max_tolerance, linf <= h.max_tolerance, "-", src});
       metrics.push_back({"surface_drift_dp", drift, 0.0, h.drift_tolerance_dp, drift <= h.drift_tolerance_dp, "dp",
                          "largest |free-surface level - initial level| over the run, in particle spacings"});
+      // The pressure probes, time-averaged over the same window, against the same profile at their depth
+      // below the initial free surface.
+      std::vector<double> probe_depth, probe_p;
+      for (std::size_t k = 0; k < c.probes.size(); ++k) {
+        if (c.probes[k].type != ProbeSpec::Type::pressure) continue;
+        ProbeMetricSpec mean;
+        mean.kind = "mean";
+        mean.window_start = h.average_from;
+        probe_depth.push_back(surface0 - c.probes[k].position[D - 1]);
+        probe_p.push_back(series_statistic(mean, probes.series(k).t, probes.series(k).value));
+      }
+      if (!probe_depth.empty()) {
+        const double e = hydrostatic_pressure_errors(s.eos(), g, height, probe_depth, probe_p).first;
+        metrics.push_back({"probe_pressure_l2_error", e, 0.0, h.probe_l2_tolerance,
+                           std::isfinite(e) && e <= h.probe_l2_tolerance, "-",
+                           "L2 over the pressure probes (time-averaged for t >= average_from) of the error against the " + src});
+      }
       summary["hydrostatic"] = {{"height", height}, {"samples", depth.size()}, {"averaged_outputs", p_samples}};
       std::vector<double> ref_d, ref_p;
       for (int k = 0; k <= 50; ++k) {
@@ -345,6 +371,10 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
                        {"xlabel", "t [s]"},
                        {"ylabel", "surface level [m]"},
                        {"series", {common::plot_series("wavestrike-sph", hist_t, hist_surface, "line")}}});
+    }
+    {
+      auto m = probes.metrics(c.name, plots);
+      metrics.insert(metrics.end(), m.begin(), m.end());
     }
     bool all_pass = true;
     for (const auto& m : metrics) all_pass = all_pass && m.pass;

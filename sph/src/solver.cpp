@@ -28,6 +28,35 @@ Vec<D> to_vec(const std::array<Real, 3>& a) {
 }
 }  // namespace
 
+namespace {
+/// Lattice points of the walls, each once (a point that two wall regions claim keeps the first region's
+/// particle), with the index of the region (into c.walls) it belongs to, in creation order.
+struct WallLattice {
+  std::vector<std::array<Real, 3>> points;
+  std::vector<int> region;
+};
+std::array<long, 3> lattice_key(const std::array<Real, 3>& q, int dim, Real dp) {
+  std::array<long, 3> k{0, 0, 0};
+  for (int d = 0; d < dim; ++d) k[d] = std::lround(q[d] / dp - 0.5);
+  return k;
+}
+WallLattice wall_lattice(const SphCase& c, int dim, std::map<std::array<long, 3>, int>& occupied) {
+  WallLattice w;
+  for (std::size_t r = 0; r < c.walls.size(); ++r)
+    for (const auto& q : fill_lattice(c.walls[r].shape, dim, c.dp))
+      if (occupied.emplace(lattice_key(q, dim, c.dp), 1).second) {
+        w.points.push_back(q);
+        w.region.push_back(static_cast<int>(r));
+      }
+  return w;
+}
+}  // namespace
+
+std::vector<int> wall_regions(const SphCase& c) {
+  std::map<std::array<long, 3>, int> occupied;
+  return wall_lattice(c, c.dim, occupied).region;
+}
+
 template <int D>
 ParticleSet<D> build_particles(const SphCase& c) {
   const TaitEquationOfState eos(c.rho0, c.c0, c.gamma);
@@ -35,31 +64,10 @@ ParticleSet<D> build_particles(const SphCase& c) {
   const Real volume = std::pow(c.dp, D);
 
   // Walls first: a lattice point that is both wall and fluid is a wall.
-  std::vector<std::array<Real, 3>> wall_points;
-  std::vector<int> wall_motion;
-  for (const WallRegion& w : c.walls) {
-    auto pts = fill_lattice(w.shape, D, c.dp);
-    wall_points.insert(wall_points.end(), pts.begin(), pts.end());
-    wall_motion.insert(wall_motion.end(), pts.size(), w.motion);
-  }
-  auto key = [&](const std::array<Real, 3>& q) {
-    std::array<long, 3> k{0, 0, 0};
-    for (int d = 0; d < D; ++d) k[d] = std::lround(q[d] / c.dp - 0.5);
-    return k;
-  };
+  auto key = [&](const std::array<Real, 3>& q) { return lattice_key(q, D, c.dp); };
   std::map<std::array<long, 3>, int> occupied;
-  {
-    // Two wall regions covering one lattice point keep one particle (the first region's).
-    std::vector<std::array<Real, 3>> unique_points;
-    std::vector<int> unique_motion;
-    for (std::size_t i = 0; i < wall_points.size(); ++i)
-      if (occupied.emplace(key(wall_points[i]), 1).second) {
-        unique_points.push_back(wall_points[i]);
-        unique_motion.push_back(wall_motion[i]);
-      }
-    wall_points.swap(unique_points);
-    wall_motion.swap(unique_motion);
-  }
+  const WallLattice walls = wall_lattice(c, D, occupied);
+  const std::vector<std::array<Real, 3>>& wall_points = walls.points;
   std::vector<std::array<Real, 3>> fluid_points;
   for (const Shape& s : c.fluid)
     for (const auto& q : fill_lattice(s, D, c.dp))
@@ -100,7 +108,7 @@ ParticleSet<D> build_particles(const SphCase& c) {
     p.rho[n] = c.rho0;
     p.mass[n] = c.rho0 * volume;
     p.kind[n] = static_cast<std::uint8_t>(ParticleKind::wall);
-    p.motion[n] = static_cast<std::uint16_t>(wall_motion[i]);
+    p.motion[n] = static_cast<std::uint16_t>(c.walls[walls.region[i]].motion);
     p.id[n] = static_cast<std::int64_t>(n);
     ++n;
   }
@@ -140,7 +148,10 @@ Solver<D>::Solver(const SphCase& c, ParticleSet<D> particles, bool restored)
     if (!cells_.inside(p_.x[i]))
       throw SphFailure("particle starts outside the domain (geometry.domain)", p_.id[i], format_position<D>(p_.x[i]),
                        0.0, 0);
-  if (!restored) compute_rates();
+  if (!restored)
+    compute_rates();
+  else
+    sort_by_cell();  // builds the cell list for queries (probes); a restart holds sorted particles: the order stays
   check_state_and_update_dt();
   initial_dt_ = stable_dt_;
 }

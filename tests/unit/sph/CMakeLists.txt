@@ -5,7 +5,8 @@ add_executable(test_sph_unit
   test_equation_of_state.cpp
   test_solver_conservation.cpp
   test_contact.cpp
-  test_geometry.cpp)
+  test_geometry.cpp
+  test_probes.cpp)
 target_link_libraries(test_sph_unit PRIVATE wavestrike::sph wavestrike::common GTest::gtest_main
   wavestrike::build_flags)
 gtest_discover_tests(test_sph_unit

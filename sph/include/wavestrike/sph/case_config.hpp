@@ -32,7 +32,53 @@ struct WallMotion {
 
 struct WallRegion {
   Shape shape;
-  int motion = 0;  ///< index into SphCase::motions (0 = fixed)
+  int motion = 0;    ///< index into SphCase::motions (0 = fixed)
+  std::string name;  ///< optional (`name:`), for force probes; empty if none
+};
+
+/// A probe (`probes:`): one history column, sampled at its own interval (sph/README.md, "Probes").
+struct ProbeSpec {
+  enum class Type { pressure, wave_gauge, velocity, force };
+  std::string name;
+  Type type = Type::pressure;
+  std::array<Real, 3> position{};  ///< pressure, velocity: the point; wave_gauge: x (and y in 3D) of the line
+  std::string component = "magnitude";  ///< velocity, force: x | y | z | magnitude
+  /// pressure: average over a sensor face of this diameter [m] (0: the point alone), normal to `normal`.
+  Real sensor_diameter = 0;
+  std::array<Real, 3> normal{};
+  /// wave_gauge: the line runs from z_min to z_max (default: the domain's vertical extent).
+  std::optional<Real> z_min, z_max;
+  Real still_water_level = 0;  ///< wave_gauge: elevation = surface z - this
+  int wall = -1;               ///< force: index into SphCase::walls
+  /// Sampling interval [s]; 0: every step. Default: time.output_interval.
+  Real interval = 0;
+  bool every_step = false;
+};
+
+/// A reference series for a probe metric: a CSV with one header line.
+struct ReferenceSeries {
+  std::string file;  ///< resolved path
+  std::string time_column, value_column;
+};
+
+/// A metric of summary.json computed from a probe's sample series (`metrics:`), in the units of the
+/// probe scaled by time_scale and value_scale (for non-dimensional references: t sqrt(g/H), p/(rho g H)).
+struct ProbeMetricSpec {
+  std::string name, probe;
+  int probe_index = -1;
+  /// final | max | min | mean (time-weighted over the window) | first_peak | arrival_time | rms_error
+  std::string kind;
+  Real time_scale = 1, value_scale = 1;
+  Real window_start = -1e300, window_end = 1e300;  ///< scaled time
+  std::optional<Real> threshold;                   ///< first_peak, arrival_time (scaled value)
+  Real peak_window = 0;   ///< first_peak: the peak is the largest value within +- this (scaled time)
+  Real smoothing = 0;     ///< centred running mean over this scaled-time width before the statistic (0: none)
+  std::optional<ReferenceSeries> reference_data;
+  /// With reference_data: value = statistic(probe) - statistic(reference) (`absolute`) or that over
+  /// |statistic(reference)| (`relative`); the metric's reference is then 0.
+  std::string error = "absolute";
+  std::optional<Real> reference, tolerance, relative_tolerance;
+  std::string unit, note;
 };
 
 struct RelaxationSettings {
@@ -50,6 +96,7 @@ struct FailureChecks {
 struct HydrostaticAnalysis {
   bool enabled = false;
   Real l2_tolerance = 0.01, max_tolerance = 0.02, drift_tolerance_dp = 0.5;
+  Real probe_l2_tolerance = 0.01;  ///< probe_pressure_l2_error (when the case has pressure probes)
   Real average_from = -1;  ///< [s] average pressures over outputs with t >= this (default: last 20 %)
 };
 
@@ -87,6 +134,8 @@ struct SphCase {
   FailureChecks checks;
   HydrostaticAnalysis hydrostatic;
   SurgeFrontAnalysis surge_front;
+  std::vector<ProbeSpec> probes;
+  std::vector<ProbeMetricSpec> probe_metrics;
   ContactSettings contact;  ///< particle-node contact (coupled runs)
   bool coupled = false;     ///< the case has a `structure:` section: run under the coupler
 

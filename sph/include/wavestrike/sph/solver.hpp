@@ -49,6 +49,10 @@ class SphFailure : public std::runtime_error {
 template <int D>
 ParticleSet<D> build_particles(const SphCase& c);
 
+/// The wall region (index into c.walls) of every wall particle in creation order: the wall particle with
+/// id fluid_count + k belongs to c.walls[wall_regions(c)[k]] (ids are stable through sorting and restarts).
+std::vector<int> wall_regions(const SphCase& c);
+
 template <int D>
 class Solver {
  public:
@@ -73,6 +77,9 @@ class Solver {
   const common::SimClock& clock() const { return clock_; }
   common::SimClock& mutable_clock() { return clock_; }
   const SphCase& config() const { return c_; }
+  /// The cell list of the current state: after step() or refresh_rates() it holds the particles' current
+  /// positions and order (block 0 fluid, block 1 walls), for neighbour queries at arbitrary points.
+  const CellList<D>& cell_list() const { return cells_; }
   const TaitEquationOfState& eos() const { return eos_; }
   std::size_t fluid_count() const { return n_fluid_; }
   std::size_t wall_count() const { return p_.size() - n_fluid_; }
