@@ -139,6 +139,17 @@ double series_statistic(const ProbeMetricSpec& m, const std::vector<double>& t, 
     return kNaN;
   }
   if (m.kind == "first_peak") {
+    const std::size_t k = first_peak_index(m, t, v);
+    return k < t.size() ? v[k] : kNaN;
+  }
+  throw std::logic_error("series_statistic: unknown kind '" + m.kind + "'");
+}
+
+std::size_t first_peak_index(const ProbeMetricSpec& m, const std::vector<double>& t, const std::vector<double>& v) {
+  const double t0 = m.window_start, t1 = m.window_end;
+  const double thr = m.threshold.value_or(0.0);
+  auto in = [&](std::size_t k) { return t[k] >= t0 && t[k] <= t1 && std::isfinite(v[k]); };
+  {
     // The first local maximum at or above the threshold: a sample no smaller than every finite sample
     // within +- peak_window (at least its immediate neighbours), with a sample after it (a series that
     // still rises at its end has no peak yet).
@@ -153,11 +164,10 @@ double series_statistic(const ProbeMetricSpec& m, const std::vector<double>& t, 
         if (t[j] > t[k] + m.peak_window && j > k + 1) break;
         if (std::isfinite(v[j]) && v[j] >= v[k]) peak = false;
       }
-      if (peak) return v[k];
+      if (peak) return k;
     }
-    return kNaN;
+    return t.size();
   }
-  throw std::logic_error("series_statistic: unknown kind '" + m.kind + "'");
 }
 
 double series_rms_error(const ProbeMetricSpec& m, const std::vector<double>& t, const std::vector<double>& v,
@@ -196,8 +206,13 @@ common::Metric probe_metric(const ProbeMetricSpec& m, const ProbeSeries& s) {
     } else {
       const double sim = series_statistic(m, t, v), ref = series_statistic(m, rt, rv);
       out.value = m.error == "relative" ? (sim - ref) / std::abs(ref) : sim - ref;
-      out.note = fmt::format("{} of {}: {:.4g}, of the reference {} ({}): {:.4g}; {} error", m.kind, m.probe, sim,
-                             m.reference_data->value_column, m.reference_data->file, ref, m.error);
+      // Where a first peak lies says whether the two peaks are the same event.
+      auto at = [&](const std::vector<double>& tt, const std::vector<double>& vv) {
+        const std::size_t k = first_peak_index(m, tt, vv);
+        return m.kind == "first_peak" && k < tt.size() ? fmt::format(" at t = {:.4g}", tt[k]) : std::string();
+      };
+      out.note = fmt::format("{} of {}: {:.4g}{}, of the reference {} ({}): {:.4g}{}; {} error", m.kind, m.probe, sim,
+                             at(t, v), m.reference_data->value_column, m.reference_data->file, ref, at(rt, rv), m.error);
     }
   } else {
     out.value = series_statistic(m, t, v);

@@ -125,6 +125,62 @@ std::vector<BadCase> bad_cases() {
        "    - box: {min: [0, 0], max: [0.05, 0.1]}\n      circle: {center: [0, 0], radius: 0.1}\n",
        "geometry.fluid[0]", 18},
       {"h_over_dp_out_of_range", "  cfl: 0.2\n", "  cfl: 0.2\n  h_over_dp: 7\n", "numerics.h_over_dp", 14},
+      // probes: and metrics: (appended after line 22)
+      {"probe_unknown_key", "", "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05], colour: red}\n",
+       "probes[0].colour", 24},
+      {"probe_unknown_type", "", "probes:\n  - {name: p, type: temperature, position: [0.02, 0.05]}\n", "probes[0].type", 24},
+      {"probe_missing_position", "", "probes:\n  - {name: p, type: pressure}\n", "probes[0].position", 24},
+      {"probe_position_wrong_length", "", "probes:\n  - {name: p, type: velocity, position: [0.02, 0.05, 0.1]}\n",
+       "probes[0].position", 24},
+      {"probe_interval_negative", "", "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05], interval: -1}\n",
+       "probes[0].interval", 24},
+      {"probe_interval_mistyped", "", "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05], interval: often}\n",
+       "probes[0].interval", 24},
+      {"probe_interval_and_every_step", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05], interval: 0.001, every_step: true}\n",
+       "probes[0].every_step", 24},
+      {"probe_velocity_z_in_2d", "", "probes:\n  - {name: u, type: velocity, position: [0.02, 0.05], component: z}\n",
+       "probes[0].component", 24},
+      {"probe_duplicate_name", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\n  - {name: p, type: pressure, position: [0.02, 0.06]}\n",
+       "probes[1].name", 25},
+      {"probe_force_unknown_wall", "", "probes:\n  - {name: f, type: force, wall: gate}\n", "probes[0].wall", 24},
+      {"probe_sensor_zero_normal", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.2, 0.05], sensor: {diameter: 0.01, normal: [0, 0]}}\n",
+       "probes[0].sensor.normal", 24},
+      {"wall_duplicate_name", "      motion: piston\n", "      motion: piston\n      name: tank\n", "geometry.walls[1].name", 24,
+       std::string(kBase).replace(std::string(kBase).find("layers: 3}\n"), 11, "layers: 3}\n      name: tank\n")},
+      {"metric_unknown_probe", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: q, kind: max}\n",
+       "metrics[0].probe", 26},
+      {"metric_unknown_kind", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: p, kind: median}\n",
+       "metrics[0].kind", 26},
+      {"metric_first_peak_without_threshold", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: p, kind: first_peak}\n",
+       "metrics[0].threshold", 26},
+      {"metric_rms_without_reference_data", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: p, kind: rms_error}\n",
+       "metrics[0].kind", 26},
+      {"metric_tolerance_without_reference", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: p, kind: max, tolerance: 1}\n",
+       "metrics[0].tolerance", 26},
+      {"metric_window_reversed", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: p, kind: mean, window: [2, 1]}\n",
+       "metrics[0].window", 26},
+      {"metric_reference_file_missing", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: p, kind: max,\n"
+       "     reference_data: {file: no_such.csv, time: time, value: P1}}\n",
+       "metrics[0].reference_data.file", 27},
+      {"metric_reference_column_missing", "",
+       std::string("probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: p, kind: max,\n"
+                   "     reference_data: {file: ") + WAVESTRIKE_CASES_DIR +
+           "/dambreak_pressure_2d/buchner2002_exp_pressure_P1_nondim.csv, time: time, value: P9}}\n",
+       "metrics[0].reference_data.value", 27},
+      {"metric_duplicate_name", "",
+       "probes:\n  - {name: p, type: pressure, position: [0.02, 0.05]}\nmetrics:\n  - {name: m, probe: p, kind: max}\n"
+       "  - {name: m, probe: p, kind: min}\n",
+       "metrics[1].name", 27},
   };
 }
 
@@ -244,7 +300,7 @@ TEST(GoodInput, CheckPrintsOkAndCreatesNoFolder) {
   EXPECT_NE(r.out.find("check: ok"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir + "/out"));
   // The shipped cases pass --check too.
-  for (const char* name : {"dambreak_2d", "hydrostatic_2d"}) {
+  for (const char* name : {"dambreak_2d", "hydrostatic_2d", "dambreak_pressure_2d"}) {
     const Result s = run(std::string("'") + WAVESTRIKE_CASES_DIR + "/" + name + "/case.yaml' --check", dir);
     EXPECT_EQ(s.rc, 0) << name << ": " << s.err;
     EXPECT_NE(s.out.find("check: ok"), std::string::npos) << name;

@@ -205,7 +205,9 @@ void check_probes(const char* text, const std::string& kernel) {
   const double p_exact = eos.hydrostatic_pressure(surface - 0.1, g);
   const double scale = c.rho0 * g * surface;
   EXPECT_NEAR(value("p_mid"), p_exact, 0.005 * scale) << kernel;
-  if constexpr (D == 2) EXPECT_NEAR(value("p_wall"), p_exact, 0.01 * scale) << kernel;  // fluid side of the wall
+  if constexpr (D == 2) {
+    EXPECT_NEAR(value("p_wall"), p_exact, 0.01 * scale) << kernel;  // the fluid side of the wall
+  }
   EXPECT_NEAR(value("p_sensor"), p_exact, 0.01 * scale) << kernel;
   EXPECT_TRUE(std::isnan(value("p_dry")));
   // Velocity: a uniform field is interpolated exactly.

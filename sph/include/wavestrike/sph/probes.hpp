@@ -37,6 +37,8 @@ struct ProbeSeries {
 /// sensor) are skipped. See ProbeMetricSpec for the kinds; `mean` is time-weighted (trapezoidal) over
 /// the window, so irregularly sampled reference data weigh by time, not by sample count.
 double series_statistic(const ProbeMetricSpec& m, const std::vector<double>& t, const std::vector<double>& v);
+/// Index of the first peak (kind first_peak) of a series in the metric's units; t.size() if none.
+std::size_t first_peak_index(const ProbeMetricSpec& m, const std::vector<double>& t, const std::vector<double>& v);
 /// Centred running mean over a time width (samples with |t_j - t_i| <= width/2, NaN skipped).
 std::vector<double> running_mean(const std::vector<double>& t, const std::vector<double>& v, double width);
 /// RMS of sim(t_ref) - ref over the reference points inside the window and the simulated span (sim
