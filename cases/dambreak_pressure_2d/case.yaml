@@ -22,8 +22,7 @@ numerics:
   cfl: 0.2
   # Free-slip walls: the floor's boundary layer at Re = sqrt(gH) H / nu ~ 1.5e6 is far thinner than dp, and
   # the artificial viscosity on the walls (wall_viscosity: 1) slows the thin surge front over the dry floor:
-  # P1 then rises 0.29 in t* late (measured; README.md). The inviscid references (Colagrossi & Landrini
-  # 2003, Marrone et al. 2011) are free-slip too.
+  # P1 then rises 0.29 in t* late (measured; README.md). Free slip is what an inviscid model of the flow has.
   wall_viscosity: 0.0
 geometry:
   domain: {min: [-0.1, -0.1], max: [3.32, 3.0]}
