@@ -1,6 +1,7 @@
 # Regression tests of the SPH solver and the wavestrike-sph program.
 #  test_sph_determinism: thread-count independence and bitwise restart, in the library and through the program.
 #  test_sph_bad_input:   malformed case files and command lines run through the real program (label unit).
+#  test_sph_probe_output: probe columns, probes.csv at a probe's own interval, a restart continuing them bitwise.
 # The program is passed as WAVESTRIKE_SPH_EXE (environment of the test; the build-time path is the fallback).
 # OMP_WAIT_POLICY=PASSIVE: OpenMP threads sleep at barriers instead of spinning (the machine is shared).
 set(_sph_exe "$<TARGET_FILE:wavestrike-sph>")
@@ -31,5 +32,14 @@ target_compile_definitions(test_sph_run_failure PRIVATE WAVESTRIKE_SPH_EXE_DEFAU
   WAVESTRIKE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out_run_failure")
 add_dependencies(test_sph_run_failure wavestrike-sph)
 gtest_discover_tests(test_sph_run_failure WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES LABELS regression ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}"
+    ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")
+
+add_executable(test_sph_probe_output test_probe_output.cpp)
+target_link_libraries(test_sph_probe_output PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json wavestrike::build_flags)
+target_compile_definitions(test_sph_probe_output PRIVATE WAVESTRIKE_SPH_EXE_DEFAULT="${_sph_exe}"
+  WAVESTRIKE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out_probe_output")
+add_dependencies(test_sph_probe_output wavestrike-sph)
+gtest_discover_tests(test_sph_probe_output WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS regression ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}"
     ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")
