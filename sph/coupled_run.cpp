@@ -197,7 +197,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     pending_row = PendingRow{{solver->clock().time(), phase == Phase::relaxation ? 0.0 : 1.0, solver->kinetic_energy(),
                               0.0, 0.0, 0.0, work_total, momentum[0], momentum[1], D == 3 ? momentum[D - 1] : 0.0},
                              phase == Phase::relaxation && w.ends_phase,
-                             probes ? probes->values(*solver)
+                             probes ? std::vector<double>(probes->values(*solver))
                                     : std::vector<double>(c.probes.size(), std::numeric_limits<double>::quiet_NaN())};
   }
   // The last row: no nodes come after the end, so it takes the force of the last window's start.

@@ -301,7 +301,7 @@ void ProbeSet<D>::sample(const Solver<D>& s, bool all) {
     any = true;
   }
   if (any && probe_file_) {
-    const auto row = values(s);
+    const auto& row = values(s);
     std::fprintf(probe_file_, "%.10g", s.clock().time());
     for (double v : row) std::fprintf(probe_file_, ",%.10g", v);
     std::fprintf(probe_file_, "\n");
@@ -310,17 +310,14 @@ void ProbeSet<D>::sample(const Solver<D>& s, bool all) {
 }
 
 template <int D>
-std::vector<double> ProbeSet<D>::values(const Solver<D>& s) {
+const std::vector<double>& ProbeSet<D>::values(const Solver<D>& s) {
   const std::int64_t now = s.clock().ticks();
-  std::vector<double> out(specs_.size());
-  for (std::size_t k = 0; k < specs_.size(); ++k) {
+  for (std::size_t k = 0; k < specs_.size(); ++k)
     if (last_ticks_[k] != now) {
       last_value_[k] = evaluate(k, s);
       last_ticks_[k] = now;
     }
-    out[k] = last_value_[k];
-  }
-  return out;
+  return last_value_;
 }
 
 template <int D>

@@ -101,9 +101,10 @@ TEST(ProbeOutput, HistoryColumnsProbesCsvAndMetric) {
 
   // The history rows hold the probe values at their time, the same as probes.csv.
   for (const auto& hr : h.rows)
-    for (const auto& pr : p.rows)
-      if (std::abs(pr[0] - hr[0]) < 1e-12)
-        for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(hr[hr.size() - 3 + k], pr[1 + k]) << "t = " << hr[0];
+    for (const auto& pr : p.rows) {
+      if (std::abs(pr[0] - hr[0]) >= 1e-12) continue;
+      for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(hr[hr.size() - 3 + k], pr[1 + k]) << "t = " << hr[0];
+    }
 
   // Hydrostatic-ish at the start: p at 0.05 m depth about rho g d; the tank carries the water (f < 0).
   EXPECT_NEAR(p.rows[0][1], 1000 * 9.81 * 0.05, 0.05 * 1000 * 9.81 * 0.05);

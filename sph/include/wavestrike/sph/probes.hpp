@@ -74,8 +74,8 @@ class ProbeSet {
   /// one) samples at the first step at or after them, at that step's time. Writes a probes.csv row.
   void sample(const Solver<D>& s, bool all = false);
   /// Every probe's value at the solver's current time (this time's samples, others evaluated now), for
-  /// a history row.
-  std::vector<double> values(const Solver<D>& s);
+  /// a history row. The reference stays valid until the next call.
+  const std::vector<double>& values(const Solver<D>& s);
   /// Evaluates probe k at the solver's current state.
   double evaluate(std::size_t k, const Solver<D>& s) const;
 
@@ -101,7 +101,7 @@ class ProbeSet {
   std::vector<int> wall_region_;                      ///< region of wall particle id fluid_count + k
   std::size_t n_fluid_ = 0;
   std::vector<std::int64_t> interval_ticks_, next_due_, last_ticks_;
-  std::vector<double> last_value_;
+  std::vector<double> last_value_;  ///< each probe's value at last_ticks_ (the history row)
   std::vector<ProbeSeries> series_;
   std::FILE* probe_file_ = nullptr;
 };
