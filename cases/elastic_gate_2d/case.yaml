@@ -4,6 +4,7 @@
 # Geometry as SPHinXsys' elastic_gate (the water column against the gate's upstream face). See README.md.
 name: elastic_gate_2d
 dimension: 2
+gravity: [0, -9.81]       # shared by the fluid and the structure
 time:
   end: 0.4
   output_interval: 0.002
@@ -11,7 +12,6 @@ time:
 fluid:
   density: 1000
   sound_speed: 16.6        # 10 sqrt(2 g H), H = 0.14 m
-  gravity: [0, -9.81]
 numerics:
   particle_spacing: 0.0025 # gate thickness / 2 (SPHinXsys' resolution)
 geometry:
@@ -31,10 +31,7 @@ contact:
   design_pressure: 986
 structure:
   backend: fe
-  case: elastic_gate_2d_structure
-  dimension: 2
-  time: {end: 0.4, output_interval: 0.002}
-  gravity: [0, -9.81]
+  case: elastic_gate_2d_structure    # dimension, gravity, time.end and output_interval from the top
   materials:
     # Antoci et al. (2007): rho 1100 kg/m^3, E = 12 MPa, nu = 0.4. Other papers use 10 MPa, which meets
     # both targets here (40.3 mm, RMS 9.6 mm; README.md): the case keeps the experimenters' value.
