@@ -79,6 +79,7 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   p.sph_threads_min = p.coupled ? std::max(1, (cores - 1) / o.sph_ranks) : p.sph_threads;
   const int ranks = o.sph_ranks + (p.coupled ? 2 : 0);
   p.oversubscribe = ranks > slots;
+  p.spin_waits = p.coupled && p.sph_threads * o.sph_ranks + 2 <= slots;
   const std::string omp = "OMP_NUM_THREADS=" + std::to_string(p.sph_threads);
   // glibc returns freed blocks above its mmap/trim thresholds to the kernel, so a program that frees
   // and reallocates multi-MB arrays every window (interface messages, particle arrays) pays the page
@@ -132,6 +133,8 @@ LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
       {"-np", std::to_string(o.sph_ranks), "env", omp, keep_mmap, keep_trim, sph, case_file, "--out", p.sph_out},
       {"-np", "1", "env", "OMP_NUM_THREADS=1", keep_mmap, keep_trim, fe, case_file, "--out", p.fe_out},
   };
+  if (p.spin_waits)  // 0.1 s of polling before a wait starts to sleep: in practice every wait spins
+    for (auto& ctx : contexts) ctx.insert(ctx.begin() + 3, "WAVESTRIKE_COUPLING_SPIN_US=100000");
   if (real_sph && p.sph_threads_min < p.sph_threads)
     contexts[1].insert(contexts[1].end(), {"--threads-min", std::to_string(p.sph_threads_min)});
   if (!o.restart_dir.empty() && !o.resume_dir.empty())

@@ -1,5 +1,7 @@
 #include "wavestrike/coupling/mpi/link.hpp"
 
+#include <cstdlib>
+
 #include <fmt/format.h>
 #include <sys/prctl.h>
 #include <time.h>
@@ -32,8 +34,19 @@ void Backoff::reset() {
   start_ns_ = monotonic_ns();
 }
 
+long Backoff::spin_us() {
+  static const long us = [] {
+    const char* v = std::getenv("WAVESTRIKE_COUPLING_SPIN_US");
+    if (!v || !*v) return default_spin_us;
+    char* end = nullptr;
+    const long parsed = std::strtol(v, &end, 10);
+    return end && *end == '\0' && parsed >= 0 ? parsed : default_spin_us;
+  }();
+  return us;
+}
+
 void Backoff::sleep() {
-  if (monotonic_ns() - start_ns_ < spin_us * 1000) return;  // spin phase: probe again at once
+  if (monotonic_ns() - start_ns_ < spin_us() * 1000) return;  // spin phase: probe again at once
   timespec ts{0, us_ * 1000};
   nanosleep(&ts, nullptr);
   us_ = std::min<long>(us_ * 2, max_sleep_us);

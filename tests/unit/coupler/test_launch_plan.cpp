@@ -88,6 +88,20 @@ TEST(LaunchPlan, OversubscribeIsDecidedFromTheMachineSlotsNotFromCores) {
   EXPECT_FALSE(plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), o).oversubscribe);
 }
 
+TEST(LaunchPlan, WaitsSpinOnlyWhereEveryProcessHasACore) {
+  const CouplingCase c = parse("time: {end: 1}\nstructure: {backend: fe}\n");
+  LaunchOptions o = options(1, 14);
+  o.slots = 16;  // 14 SPH threads + coupler + FE fit
+  LaunchPlan p = plan_launch(c, o);
+  EXPECT_TRUE(p.spin_waits);
+  EXPECT_EQ(std::count(p.argv.begin(), p.argv.end(), "WAVESTRIKE_COUPLING_SPIN_US=100000"), 3);
+  o.cores = 16;  // the SPH takes every core: the coupler and the FE share them and must not spin
+  p = plan_launch(c, o);
+  EXPECT_FALSE(p.spin_waits);
+  EXPECT_EQ(std::count(p.argv.begin(), p.argv.end(), "WAVESTRIKE_COUPLING_SPIN_US=100000"), 0);
+  EXPECT_FALSE(plan_launch(c, options(1, 2)).spin_waits);
+}
+
 TEST(LaunchPlan, RealSphRefusesSeveralRanksUntilItIsDecomposed) {
   for (const char* yaml : {"time: {end: 1}\nstructure: {backend: fe}\n", "time: {end: 1}\nsph: {dp: 0.01}\n"}) {
     try {

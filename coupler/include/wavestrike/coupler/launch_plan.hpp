@@ -46,6 +46,10 @@ struct LaunchPlan {
   /// end's sub-steps compete for a core (it measures both settings over its first windows; --threads-min).
   int sph_threads_min = 1;
   bool oversubscribe = false;
+  /// Every process of a coupled job has a core of its own (SPH threads + coupler + FE within the slots):
+  /// the waits then spin (WAVESTRIKE_COUPLING_SPIN_US) instead of sleeping, which takes the wake-up
+  /// latency out of each window's hops at the cost of cores nobody else needs.
+  bool spin_waits = false;
   std::vector<std::string> programs;  ///< every program the command runs (to check they exist)
   /// Programs that validate the case with `--check` before the job starts (bad input: exit 2, nothing run)
   std::vector<std::string> preflight;

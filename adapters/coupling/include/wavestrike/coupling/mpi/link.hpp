@@ -32,9 +32,15 @@ class WaitTimeout : public std::runtime_error {
 /// already on its way costs no wake-up), then sleeps 20 us at first, doubling to `max_sleep_us`, so
 /// long waits cost almost no CPU. The thread's timer slack is set to 1 us on first use: Linux's
 /// default 50 us slack would stretch every 20 us sleep to about 70 us.
+///
+/// The spin phase lasts `WAVESTRIKE_COUPLING_SPIN_US` microseconds where that environment variable is set
+/// (read once per process): where every process of the job has a core of its own, a long spin removes the
+/// wake-up latency from each hop of a window (docs/notes/issue-10.md); where processes share cores, a
+/// spinning waiter takes the core from the one computing, so the default stays short.
 class Backoff {
  public:
-  static constexpr long spin_us = 50, max_sleep_us = 100;
+  static constexpr long default_spin_us = 50, max_sleep_us = 100;
+  static long spin_us();  ///< the spin phase [us]: WAVESTRIKE_COUPLING_SPIN_US, else default_spin_us
   Backoff();
   void sleep();
   void reset();
