@@ -9,6 +9,7 @@ add_library(wavestrike_sph
   src/probes.cpp
   src/restart_io.cpp
   src/run.cpp
+  src/simulation.cpp
   src/solver.cpp
   src/thread_tuner.cpp)
 add_library(wavestrike::sph ALIAS wavestrike_sph)

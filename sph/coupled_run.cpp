@@ -20,6 +20,7 @@
 #include "wavestrike/sph/particle_frame.hpp"
 #include "wavestrike/sph/probes.hpp"
 #include "wavestrike/sph/restart_io.hpp"
+#include "wavestrike/sph/simulation.hpp"
 #include "wavestrike/sph/solver.hpp"
 #include "wavestrike/sph/thread_tuner.hpp"
 
@@ -36,19 +37,23 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   if (setup.dim != D) part.abort(c.file + ": the case is " + std::to_string(D) + "D but the structure is " +
                                  std::to_string(setup.dim) + "D");
   const bool root = part.rank() == 0;  // the SPH program is shared-memory parallel: rank 0 holds the fluid
-  std::optional<Solver<D>> solver;
+  // The simulation (solver, probes, history, fields, restarts, summary) lives on rank 0 only.
+  std::optional<Simulation<D>> sim;
   try {
     if (root) {
       if (opt.threads > 0) omp_set_num_threads(opt.threads);
+      std::optional<Solver<D>> solver;
       if (opt.restart)
         solver.emplace(read_restart<D>(c, *opt.restart));
       else
         solver.emplace(c, build_particles<D>(c));
       common::make_output_dir(opt.out_dir);
+      sim.emplace(c, std::move(*solver), opt.out_dir, opt.restart);
     }
   } catch (const std::exception& e) {
     part.abort(std::string("SPH set-up failed: ") + e.what());
   }
+  Solver<D>* solver = root ? &sim->solver() : nullptr;
 
   const std::size_t nn = part.node_count();
   InterfaceNodes<D> nodes;
@@ -62,28 +67,21 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                    c.contact.stiffness, c.contact.exponent, c.contact.dp_avg, c.contact.gap, c.contact.design_pressure);
   }
 
-  std::optional<common::HistoryWriter> history;
-  std::optional<common::FieldSeriesWriter> fields;
-  // Probes sample the transient only (the clock restarts at 0 after the relaxation): built when it starts.
-  std::optional<ProbeSet<D>> probes;
+  // history.csv: the shared columns of the Simulation (t, kinetic_energy, ..., the probes), then the
+  // coupled run's own. Probes sample the transient only (the clock restarts at 0 after the relaxation):
+  // they are bound when it starts, and read NaN in the relaxation's rows.
   if (root) {
-    std::vector<common::HistoryWriter::Column> probe_columns = ProbeSet<D>(c, *solver).columns();
-    std::vector<common::HistoryWriter::Column> columns{{"t", "s"}, {"phase", "0 relaxation 1 transient"},
-                                                               {"kinetic_energy", D == 2 ? "J/m" : "J"},
-                                                               {"contact_force_x", D == 2 ? "N/m" : "N"},
-                                                               {"contact_force_y", D == 2 ? "N/m" : "N"},
-                                                               {"contact_force_z", D == 2 ? "N/m" : "N"},
-                                                               {"contact_work_fluid", D == 2 ? "J/m" : "J"},
-                                                               {"fluid_momentum_x", D == 2 ? "kg/s" : "kg m/s"},
-                                                               {"fluid_momentum_y", D == 2 ? "kg/s" : "kg m/s"},
-                                                               {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"}};
-    columns.insert(columns.end(), probe_columns.begin(), probe_columns.end());
-    history.emplace(opt.out_dir + "/history.csv", columns);
-    fields.emplace(opt.out_dir, "particles");
-    fields->write(particle_frame(*solver));
+    sim->open_history({{"phase", "0 relaxation 1 transient"},
+                       {"contact_force_x", D == 2 ? "N/m" : "N"},
+                       {"contact_force_y", D == 2 ? "N/m" : "N"},
+                       {"contact_force_z", D == 2 ? "N/m" : "N"},
+                       {"contact_work_fluid", D == 2 ? "J/m" : "J"},
+                       {"fluid_momentum_x", D == 2 ? "kg/s" : "kg m/s"},
+                       {"fluid_momentum_y", D == 2 ? "kg/s" : "kg m/s"},
+                       {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"}});
+    sim->write_fields();
   }
 
-  const double wall_start = common::wall_seconds();
   ThreadTuner tuner(omp_get_max_threads(), opt.threads_min > 0 ? opt.threads_min : omp_get_max_threads());
   Phase phase = setup.relaxation_ticks > 0 && !opt.restart ? Phase::relaxation : Phase::transient;
   if (root && phase == Phase::relaxation) solver->set_damping(c.relaxation.damping);
@@ -100,17 +98,15 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     solver->set_interface_nodes(&nodes);
   }
   double work_previous = 0, work_total = 0;
-  long long windows = 0;
-  double particle_steps = 0;
   std::vector<double> forces(nn * D, 0.0);
   // A history row is completed in the next window: its contact force needs the nodes at the row's time.
   // The force computed inside step() pairs the moved particles with the nodes of the window's start; with
   // the steep potential (n = 12) one window of motion changes it a lot (the rising cylinder's rows read
   // 10-30 % above the force the FE received; the free-block test 1.6 % below): it is never reported.
   struct PendingRow {
-    std::array<double, 10> values;
+    std::vector<double> shared;   // the Simulation's columns (kinetic energy: [1]), at the row's time
+    std::array<double, 8> extra;  // phase, contact force (filled in the next window), work, momentum
     bool ends_relaxation;  // the relaxation's last row: its force and energy are the relaxed state's
-    std::vector<double> probe_values;  // NaN in the relaxation
   };
   std::optional<PendingRow> pending_row;
   Vec<D> sent_total = Vec<D>::Zero();  // total force sent in the last window (the final row's force)
@@ -119,28 +115,27 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   double relaxation_peak_ke = 0;
   std::optional<std::pair<double, Vec<D>>> relaxation_end;  // kinetic energy, contact force
   auto write_row = [&](const PendingRow& pending, const Vec<D>& total) {
-    std::array<double, 10> row = pending.values;
-    if (row[1] == 0.0) relaxation_peak_ke = std::max(relaxation_peak_ke, row[2]);
+    std::array<double, 8> row = pending.extra;
+    const double ke = pending.shared[1];
+    if (row[0] == 0.0) relaxation_peak_ke = std::max(relaxation_peak_ke, ke);
     if (pending.ends_relaxation) {
-      relaxation_end.emplace(row[2], total);
+      relaxation_end.emplace(ke, total);
       spdlog::info("relaxation ended: fluid kinetic energy {:.3g} {} ({:.2g} of its largest in the relaxation), "
                    "contact force on the structure ({:.6g}, {:.6g}{}) {}",
-                   row[2], D == 2 ? "J/m" : "J", relaxation_peak_ke > 0 ? row[2] / relaxation_peak_ke : 0.0,
+                   ke, D == 2 ? "J/m" : "J", relaxation_peak_ke > 0 ? ke / relaxation_peak_ke : 0.0,
                    total[0], total[1], D == 3 ? fmt::format(", {:.6g}", total[D - 1]) : std::string(),
                    D == 2 ? "N/m" : "N");
       // 1 %: the rising cylinder's 0.5 s relaxation ended at 1.6 % with the held body at 90 % of its
       // buoyancy; its 2 s relaxation at 0.3 % with 100.4 %.
-      if (relaxation_peak_ke > 0 && row[2] > 0.01 * relaxation_peak_ke)
+      if (relaxation_peak_ke > 0 && ke > 0.01 * relaxation_peak_ke)
         spdlog::warn("the fluid was still moving when the relaxation ended (kinetic energy {:.2g} of its largest): "
                      "the transient starts from an unsettled state; a longer coupling.relaxation.duration settles it",
-                     row[2] / relaxation_peak_ke);
+                     ke / relaxation_peak_ke);
     }
-    row[3] = total[0];
-    row[4] = total[1];
-    row[5] = D == 3 ? total[D - 1] : 0.0;
-    std::vector<double> values(row.begin(), row.end());
-    values.insert(values.end(), pending.probe_values.begin(), pending.probe_values.end());
-    history->row(values);
+    row[1] = total[0];
+    row[2] = total[1];
+    row[3] = D == 3 ? total[D - 1] : 0.0;
+    sim->write_history_row(pending.shared, std::vector<double>(row.begin(), row.end()));
   };
   while (auto st = part.receive_interface()) {
     if (st->phase != phase) {  // relaxation ended: the fluid starts the transient at rest, at t = 0
@@ -185,11 +180,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
       pending_row.reset();
       dt_sph = solver->stable_time_step();
     }
-    if (root && phase == Phase::transient && !probes) {
-      probes.emplace(c, *solver);
-      probes->open_probe_file(opt.out_dir);
-      probes->sample(*solver, /*all=*/true);
-    }
+    if (root && phase == Phase::transient && !sim->in_transient()) sim->begin_transient();
     const coupling::Window w = part.send_forces(forces, dt_sph, work_previous);
     if (!root) {
       work_previous = 0;
@@ -197,60 +188,47 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     }
     work_previous = solver->contact_work(w.dt());
     work_total += work_previous;
+    // One window is one SPH step. The coupler owns the schedule: a probe samples at the first window end
+    // at or after its due time (Simulation::step).
     try {
-      solver->step(w.dt_ticks);
+      sim->step(w.dt_ticks);
     } catch (const SphFailure& f) {
-      write_restart<D>(*solver, opt.out_dir + "/failed_state.h5", "failed");
+      sim->write_restart("failed");
       part.abort(fmt::format("t = {:.6g} s: {} (particle {} at {})", f.t, f.what(), f.particle, f.where));
     }
-    ++windows;
-    particle_steps += solver->particles().size();
-    // The coupler owns the schedule: a probe samples at the first window end at or after its due time.
-    if (probes) probes->sample(*solver);
-    if (w.write_output) fields->write(particle_frame(*solver));
+    if (w.write_output) sim->write_fields();
     if (w.write_restart && phase == Phase::relaxation) {
-      write_restart<D>(*solver, opt.out_dir + "/relaxed.h5", "relaxed");
-      write_restart<D>(*solver, opt.out_dir + "/restart.h5", "relaxed");
+      sim->write_restart("relaxed");  // relaxed.h5 and restart.h5
     } else if (w.write_restart) {  // periodic, in the transient: a resumable state (wavestrike run --resume)
-      write_restart<D>(*solver, opt.out_dir + "/restart.h5", "transient");
+      sim->write_restart("transient");
     }
-    if (w.ends_run) write_restart<D>(*solver, opt.out_dir + "/restart.h5", "transient");
+    if (w.ends_run) sim->write_restart("transient");
     if (!(w.write_output || w.ends_phase || w.ends_run)) continue;  // history rows at output times
     Vec<D> momentum = Vec<D>::Zero();
     const auto& pp = solver->particles();
     for (std::size_t i = 0; i < pp.size(); ++i)
       if (pp.is_fluid(i)) momentum += pp.mass[i] * pp.v[i];
-    pending_row = PendingRow{{solver->clock().time(), phase == Phase::relaxation ? 0.0 : 1.0, solver->kinetic_energy(),
-                              0.0, 0.0, 0.0, work_total, momentum[0], momentum[1], D == 3 ? momentum[D - 1] : 0.0},
-                             phase == Phase::relaxation && w.ends_phase,
-                             probes ? std::vector<double>(probes->values(*solver))
-                                    : std::vector<double>(c.probes.size(), std::numeric_limits<double>::quiet_NaN())};
+    pending_row = PendingRow{sim->history_values(),
+                             {phase == Phase::relaxation ? 0.0 : 1.0, 0.0, 0.0, 0.0, work_total, momentum[0],
+                              momentum[1], D == 3 ? momentum[D - 1] : 0.0},
+                             phase == Phase::relaxation && w.ends_phase};
   }
   bool render = false;
   // The last row: no nodes come after the end, so it takes the force of the last window's start.
   if (root && pending_row) write_row(*pending_row, sent_total);
   if (root) {
-    const double wall = common::wall_seconds() - wall_start;
-    nlohmann::json s;
-    s["case"] = c.name;
-    s["program"] = "wavestrike-sph";
-    s["status"] = "ok";
+    // The shared keys (Simulation::summary, with the probe and case-analysis metrics), then the coupled
+    // run's own.
+    nlohmann::json s = sim->summary("ok");
     s["coupled"] = true;
-    s["dimension"] = D;
-    s["threads"] = omp_get_max_threads();
     if (!tuner.trials().empty()) {
       nlohmann::json trials = nlohmann::json::array();
       for (const auto& t : tuner.trials())
         trials.push_back({{"threads", t.threads}, {"windows", t.windows}, {"ms_per_window", 1e3 * t.seconds_per_window}});
       s["thread_trials"] = trials;
     }
-    s["particles"] = solver->particles().size();
-    s["fluid_particles"] = solver->fluid_count();
     s["interface_nodes"] = nn;
-    s["windows"] = windows;
-    s["steps"] = windows;
-    s["wall_s"] = wall;
-    s["particle_steps_per_s"] = wall > 0 ? particle_steps / wall : 0.0;
+    s["windows"] = sim->steps();
     s["wait_s"] = part.wait_seconds();
     s["compute_s"] = part.compute_seconds();
     s["contact_work_fluid"] = work_total;
@@ -262,15 +240,8 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                              {"kinetic_energy_over_peak", relaxation_peak_ke > 0 ? relaxation_end->first / relaxation_peak_ke : 0.0},
                              {"contact_force", f}};
     }
-    nlohmann::json plots = nlohmann::json::array();
-    const auto metrics = probes ? probes->metrics(c.name, plots) : std::vector<common::Metric>{};
-    s["metrics"] = common::metrics_to_json(metrics);
-    bool all_pass = true;
-    for (const auto& m : metrics) all_pass = all_pass && m.pass;
-    if (!metrics.empty()) s["metrics_pass"] = all_pass;
-    if (!plots.empty()) s["plots"] = plots;
-    common::write_text_atomic(opt.out_dir + "/summary.json", s.dump(2) + "\n");
-    render = opt.plots && !plots.empty();
+    sim->write_summary(s);
+    render = opt.plots && !s["plots"].empty();
   }
   part.finalize(work_previous);
   // After finalize: the other programs need not wait for the pictures.
