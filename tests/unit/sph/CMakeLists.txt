@@ -7,7 +7,8 @@ add_executable(test_sph_unit
   test_contact.cpp
   test_geometry.cpp
   test_thread_tuner.cpp
-  test_probes.cpp)
+  test_probes.cpp
+  test_simulation.cpp)
 target_link_libraries(test_sph_unit PRIVATE wavestrike::sph wavestrike::common GTest::gtest_main
   wavestrike::build_flags)
 gtest_discover_tests(test_sph_unit
