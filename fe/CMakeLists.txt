@@ -3,6 +3,7 @@ add_library(wavestrike_fe
   src/io/case_loader.cpp
   src/io/gmsh.cpp
   src/io/history.cpp
+  src/io/field_frames.cpp
   src/io/probes.cpp
   src/io/program.cpp
   src/materials/j2.cpp
@@ -11,6 +12,7 @@ add_library(wavestrike_fe
   src/elements/shell_bt.cpp
   src/rigid/rigid_body.cpp
   src/model_builder.cpp
+  src/simulation.cpp
   src/solver.cpp)
 add_library(wavestrike::fe ALIAS wavestrike_fe)
 target_include_directories(wavestrike_fe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -12,9 +12,7 @@
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/coupling/participant.hpp"
 #include "wavestrike/fe/case_spec.hpp"
-#include "wavestrike/fe/io/history.hpp"
-#include "wavestrike/fe/io/probes.hpp"
-#include "wavestrike/fe/solver.hpp"
+#include "wavestrike/fe/simulation.hpp"
 
 namespace wavestrike::fe {
 
@@ -33,19 +31,17 @@ using coupling::Participant;
 template <int D>
 int run_windows(Participant& part, const CaseSpec& spec, double contact_thickness, const std::string& out_dir,
                 double relaxation_damping, const std::string& restart) {
-  std::optional<Solver<D>> solver;
+  // The case's probes (history columns), metrics, fields and summary, as in the stand-alone program, in
+  // the same layout (with the coupling columns); made before a restart is read, so that rotations count
+  // from the case's initial orientation.
+  std::optional<Simulation<D>> sim;
   try {
-    solver.emplace(spec);
+    sim.emplace(spec, out_dir, /*coupled=*/true, /*relaxed_default=*/0.0);
     if (part.rank() == 0) common::make_output_dir(out_dir);
   } catch (const std::exception& e) {
     part.abort(std::string("FE set-up failed: ") + e.what());
   }
-  Solver<D>& s = *solver;
-  // The case's probes (history columns) and metrics, as in the stand-alone program, in the same layout;
-  // made before a restart is read, so that rotations count from the case's initial orientation.
-  std::vector<Probe<D>> probes;
-  for (const auto& ps : spec.probes) probes.emplace_back(ps, s);
-  const HistoryLayout<D> layout(s, probes, /*coupled=*/true);
+  Solver<D>& s = sim->solver();
   if (!restart.empty()) {
     // A transient from the relaxed state of an earlier job (wavestrike run --restart): the state at the
     // end of its relaxation, then what the uninterrupted job does when the relaxation ends. Or the
@@ -69,17 +65,11 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
   part.set_interface_nodes(ids, pos, volumes, D);
   part.initialize();
 
-  const auto& model = s.model();
-  common::HistoryWriter history(out_dir + "/history.csv", layout.columns());
-  std::vector<double> probe_values(probes.size());
-  double max_balance_error = 0;
-  std::vector<Series> series(probes.size());
-  std::vector<double> relaxed(probes.size(), 0.0);
+  sim->open_history();
   coupling::Phase phase = part.setup().relaxation_ticks > 0 ? coupling::Phase::relaxation : coupling::Phase::transient;
   if (phase == coupling::Phase::relaxation) s.set_phase(Phase::relaxation, relaxation_damping);
   long long windows = 0;
   double sub_steps = 0;
-  const double wall_start = common::wall_seconds();
   s.velocities(vel);
   double dt_fe_sent = s.stable_time_step();
   while (auto w = part.exchange_structure(pos, vel, dt_fe_sent)) {
@@ -104,64 +94,27 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
     dt_fe_sent = s.stable_time_step();
     s.positions(pos);
     s.velocities(vel);
+    const bool transient = phase == coupling::Phase::transient;
     if (w->write_output || w->ends_phase || w->ends_run) {
-      for (std::size_t k = 0; k < probes.size(); ++k) {
-        const double v = probe_values[k] = probes[k].sample(s);
-        if (phase == coupling::Phase::relaxation) {
-          relaxed[k] = v;
-        } else {
-          series[k].t.push_back(s.time());
-          series[k].value.push_back(v);
-        }
-      }
-      if (phase == coupling::Phase::transient)
-        max_balance_error = std::max(max_balance_error, s.energies().balance_error());
-      history.row(layout.row(s, w->dt() / w->n_sub, probe_values, phase == coupling::Phase::relaxation ? 0.0 : 1.0,
-                             static_cast<double>(w->n_sub)));
+      sim->record(w->dt() / w->n_sub, transient, transient ? 1.0 : 0.0, static_cast<double>(w->n_sub));
+      // Field frames at the transient's outputs, as the stand-alone run writes them.
+      if (transient && part.rank() == 0) sim->write_fields();
     }
     // At the relaxation's end (relaxed.h5 too), periodically in the transient, and at the end: restart.h5
     // is then a state the job can be resumed from (wavestrike run --resume).
     if (w->write_restart || w->ends_run) {
-      s.write_restart(out_dir + "/restart.h5");
-      if (w->write_restart && phase == coupling::Phase::relaxation) s.write_restart(out_dir + "/relaxed.h5");
+      sim->write_restart("restart.h5");
+      if (w->write_restart && !transient) sim->write_restart("relaxed.h5");
     }
   }
   if (part.rank() == 0) {
-    nlohmann::json j;
-    j["case"] = spec.name;
-    j["program"] = "wavestrike-fe";
-    j["status"] = "ok";
+    nlohmann::json j = sim->summary("ok");
     j["coupled"] = true;
     j["windows"] = windows;
     j["mean_n_sub"] = windows ? sub_steps / windows : 0.0;
-    j["steps"] = s.steps();
-    j["nodes"] = model.nodes();
-    j["interface_nodes"] = ids.size();
-    j["wall_s"] = common::wall_seconds() - wall_start;
     j["interface_work"] = s.interface_work();
-    std::vector<common::Metric> metrics;
-    nlohmann::json plots = nlohmann::json::array();
-    for (const auto& ms : spec.metrics)
-      for (std::size_t k = 0; k < probes.size(); ++k)
-        if (probes[k].spec().name == ms.probe) {
-          metrics.push_back(compute_metric(ms, series[k], relaxed[k]));
-          if (auto p = metric_plot(ms, series[k], metrics.back(), spec.name); !p.is_null()) plots.push_back(p);
-        }
-    std::vector<std::string> names;
-    for (const auto& pr : probes) names.push_back(pr.spec().name);
-    for (const auto& ps : spec.plots) plots.push_back(case_plot(ps, names, series, spec.name));
-    j["plots"] = plots;
-    bool pass = true;
-    for (const auto& m : metrics) pass = pass && m.pass;
-    j["metrics"] = common::metrics_to_json(metrics);
-    j["metrics_pass"] = pass;
-    const auto& e = s.energies();
-    j["energies"] = {{"kinetic_J", e.kinetic}, {"internal_J", e.internal}, {"internal_elastic_J", e.elastic()},
-                     {"internal_plastic_J", e.plastic}, {"hourglass_J", e.hourglass},
-                     {"external_work_J", e.external_work}, {"interface_work_J", e.interface_work},
-                     {"damping_work_J", e.damping_work}, {"energy_balance_error", e.balance_error()},
-                     {"max_energy_balance_error_transient", max_balance_error}};
-    common::write_text_atomic(out_dir + "/summary.json", j.dump(2) + "\n");
+    j["energies"]["max_energy_balance_error_transient"] = sim->max_balance_error();
+    sim->write_summary(j);
   }
   part.finalize();
   // After finalize: the other programs need not wait for the pictures.

@@ -11,13 +11,10 @@
 #endif
 
 #include "wavestrike/common/case_file.hpp"
-#include "wavestrike/common/field_output.hpp"
 #include "wavestrike/common/logging.hpp"
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/common/sim_clock.hpp"
-#include "wavestrike/fe/io/history.hpp"
-#include "wavestrike/fe/io/probes.hpp"
-#include "wavestrike/fe/solver.hpp"
+#include "wavestrike/fe/simulation.hpp"
 
 namespace wavestrike::fe {
 
@@ -29,107 +26,11 @@ struct Options {
   bool check = false;
 };
 
-/// Points of the frame (the given nodes, in order) and their displacement and velocity fields.
-template <int D>
-std::pair<common::Field, common::Field> node_fields(const Model<D>& m, const std::vector<int>& ids,
-                                                     common::FieldFrame& f) {
-  common::Field disp{"displacement", 3, {}}, vel{"velocity", 3, {}};
-  for (int n : ids) {
-    for (int k = 0; k < D; ++k) f.points.push_back(m.x[n][k]);
-    for (int k = 0; k < 3; ++k) {
-      disp.values.push_back(k < D ? m.x[n][k] - m.x0[n][k] : 0.0);
-      vel.values.push_back(k < D ? m.v[n][k] : 0.0);
-    }
-  }
-  return {disp, vel};
-}
-
-/// The nodes a frame's cells use, numbered compactly in first-use order (frame point k is model node ids[k]).
-struct CompactNodes {
-  explicit CompactNodes(std::size_t model_nodes) : map(model_nodes, -1) {}
-  long use(int n) {
-    if (map[n] < 0) {
-      map[n] = static_cast<long>(ids.size());
-      ids.push_back(n);
-    }
-    return map[n];
-  }
-  std::vector<long> map;
-  std::vector<int> ids;
-};
-
-template <int D>
-common::FieldFrame line_frame(const Solver<D>& s) {
-  const auto& m = s.model();
-  common::FieldFrame f;
-  f.dim = D;
-  f.time = s.time();
-  f.topology = "Polyline";
-  f.nodes_per_cell = 2;
-  // points: all deformable-element nodes, numbered compactly
-  CompactNodes nodes(m.nodes());
-  for (const auto& e : m.trusses.nodes)
-    for (int k : e) f.connectivity.push_back(nodes.use(k));
-  for (const auto& e : m.beams.nodes)
-    for (int k : e) f.connectivity.push_back(nodes.use(k));
-  auto [disp, vel] = node_fields(m, nodes.ids, f);
-  common::Field axial{"axial_force", 1, {}}, stress{"stress", 1, {}}, eps{"effective_plastic_strain", 1, {}};
-  for (std::size_t e = 0; e < m.trusses.size(); ++e) {
-    axial.values.push_back(m.trusses.axial_force[e]);
-    stress.values.push_back(0.0);
-    eps.values.push_back(0.0);
-  }
-  for (std::size_t e = 0; e < m.beams.size(); ++e) {
-    axial.values.push_back(m.beams.axial_force[e]);
-    stress.values.push_back(m.beams.max_stress[e]);
-    eps.values.push_back(m.beams.max_eps_bar[e]);
-  }
-  f.point_fields = {disp, vel};
-  f.cell_fields = {axial, stress, eps};
-  return f;
-}
-
-template <int D>
-common::FieldFrame shell_frame(const Solver<D>& s) {
-  const auto& m = s.model();
-  common::FieldFrame f;
-  f.dim = D;
-  f.time = s.time();
-  f.topology = "Quadrilateral";
-  f.nodes_per_cell = 4;
-  CompactNodes nodes(m.nodes());
-  for (const auto& e : m.shells.nodes)
-    for (int k : e) f.connectivity.push_back(nodes.use(k));
-  auto [disp, vel] = node_fields(m, nodes.ids, f);
-  common::Field vm{"von_mises_stress", 1, m.shells.max_von_mises},
-      eps{"effective_plastic_strain", 1, m.shells.max_eps_bar};
-  f.point_fields = {disp, vel};
-  f.cell_fields = {vm, eps};
-  return f;
-}
-
-template <int D>
-common::FieldFrame rigid_frame(const Solver<D>& s) {
-  const auto& m = s.model();
-  common::FieldFrame f;
-  f.dim = D;
-  f.time = s.time();
-  f.topology = "Polyvertex";
-  std::vector<int> ids;
-  for (const auto& b : m.bodies) ids.insert(ids.end(), b.nodes.begin(), b.nodes.end());
-  auto [disp, vel] = node_fields(m, ids, f);
-  f.point_fields = {disp, vel};
-  return f;
-}
-
 template <int D>
 int run_case(const CaseSpec& spec, const Options& opt) {
-  const double wall0 = common::wall_seconds();
-  Solver<D> solver(spec);  // may throw CaseError (mesh-level references): nothing written yet
-  std::vector<Probe<D>> probes;
-  for (const auto& p : spec.probes) probes.emplace_back(p, solver);
-  // Made before a restart or a relaxation: rotations in history.csv count from the case's orientation.
-  const HistoryLayout<D> layout(solver, probes, /*coupled=*/false);
+  // may throw CaseError (mesh-level references): nothing written yet
+  Simulation<D> sim(spec, opt.out_dir, /*coupled=*/false, /*relaxed_default=*/std::nan(""));
+  Solver<D>& solver = sim.solver();
   if (opt.check) {
     std::cout << spec.file << ": ok (" << solver.model().nodes() << " nodes, " << solver.model().elements()
               << " elements, " << solver.model().bodies.size() << " rigid bodies, stable step "
@@ -142,46 +43,9 @@ int run_case(const CaseSpec& spec, const Options& opt) {
   }
   common::make_output_dir(opt.out_dir);
   const std::string dir = opt.out_dir;
-  int threads = 1;
-#ifdef _OPENMP
-  threads = omp_get_max_threads();
-#endif
-  nlohmann::json summary;
-  summary["case"] = spec.name;
-  summary["program"] = "wavestrike-fe";
-  summary["dimension"] = D;
-  summary["threads"] = threads;
-  summary["nodes"] = solver.model().nodes();
-  summary["elements"] = solver.model().elements();
-  summary["rigid_bodies"] = solver.model().bodies.size();
-  summary["interface_nodes"] = solver.interface_nodes().size();
+  nlohmann::json relaxation, failure;
   std::string status = "ok", reason;
   int exit_code = 0;
-
-  std::vector<double> relaxed(probes.size(), std::nan(""));
-  std::vector<Series> series(probes.size());
-  double max_balance_error = 0, relax_balance_error = 0;
-  std::unique_ptr<common::FieldSeriesWriter> lines, rigid, shells;
-  const bool has_lines = solver.model().trusses.size() + solver.model().beams.size() > 0,
-             has_rigid = !solver.model().bodies.empty(), has_shells = solver.model().shells.size() > 0;
-  double next_field = -1;
-  auto write_fields = [&] {
-    if (!spec.write_fields) return;
-    if (solver.time() < next_field) return;
-    next_field = solver.time() + spec.field_interval * (1 - 1e-9);
-    if (has_lines) {
-      if (!lines) lines = std::make_unique<common::FieldSeriesWriter>(dir, "structure");
-      lines->write(line_frame(solver));
-    }
-    if (has_shells) {
-      if (!shells) shells = std::make_unique<common::FieldSeriesWriter>(dir, "shells");
-      shells->write(shell_frame(solver));
-    }
-    if (has_rigid) {
-      if (!rigid) rigid = std::make_unique<common::FieldSeriesWriter>(dir, "rigid_nodes");
-      rigid->write(rigid_frame(solver));
-    }
-  };
   try {
     if (!opt.restart.empty()) {
       solver.read_restart(opt.restart);
@@ -192,17 +56,18 @@ int run_case(const CaseSpec& spec, const Options& opt) {
                                         {"external_work", "J"}, {"damping_work", "J"}, {"energy_balance_error", "-"}});
       common::ProgressLine progress(spec.relaxation.max_time);
       const std::int64_t every = 100;
+      double relax_balance_error = 0;
       const auto r = solver.relax(spec.relaxation, [&](double t, std::int64_t k, Real ke) {
         const auto& e = solver.energies();
         if (k % every == 0) relax_hist.row({t, double(k), ke, e.internal, e.external_work, e.damping_work, e.balance_error()});
         if (k > 10) relax_balance_error = std::max(relax_balance_error, e.balance_error());
         progress.update(t, k, "relaxation");
       });
-      max_balance_error = std::max(max_balance_error, relax_balance_error);
-      summary["relaxation"] = {{"converged", r.converged}, {"energy_balance_error", relax_balance_error}, {"pseudo_time_s", r.pseudo_time}, {"steps", r.steps},
-                               {"peak_kinetic_J", r.peak_kinetic}, {"final_kinetic_J", r.final_kinetic}};
-      solver.write_restart(dir + "/restart.h5");
-      for (std::size_t i = 0; i < probes.size(); ++i) relaxed[i] = probes[i].sample(solver);
+      sim.note_balance_error(relax_balance_error);
+      relaxation = {{"converged", r.converged}, {"energy_balance_error", relax_balance_error}, {"pseudo_time_s", r.pseudo_time}, {"steps", r.steps},
+                    {"peak_kinetic_J", r.peak_kinetic}, {"final_kinetic_J", r.final_kinetic}};
+      sim.write_restart("restart.h5");
+      sim.sample_relaxed();
       if (!r.converged) {
         status = "failed";
         reason = "dynamic relaxation did not converge in " + std::to_string(spec.relaxation.max_time) +
@@ -213,18 +78,10 @@ int run_case(const CaseSpec& spec, const Options& opt) {
                    r.steps, r.pseudo_time);
     }
     // ---- transient ----
-    common::HistoryWriter hist(dir + "/history.csv", layout.columns());
-    std::vector<double> probe_values(probes.size());
+    sim.open_history();
     auto output = [&](double dt) {
-      const auto& e = solver.energies();
-      for (std::size_t i = 0; i < probes.size(); ++i) {
-        probe_values[i] = probes[i].sample(solver);
-        series[i].t.push_back(solver.time());
-        series[i].value.push_back(probe_values[i]);
-      }
-      hist.row(layout.row(solver, dt, probe_values));
-      max_balance_error = std::max(max_balance_error, e.balance_error());
-      write_fields();
+      sim.record(dt, /*transient=*/true);
+      sim.write_fields();
     };
     if (exit_code == 0) {
       const std::int64_t out_ticks = common::SimClock::to_ticks_nearest(spec.output_interval);
@@ -253,12 +110,12 @@ int run_case(const CaseSpec& spec, const Options& opt) {
         progress.update(solver.time(), solver.steps());
       }
       progress.finish(solver.time(), solver.steps());
-      solver.write_restart(dir + "/final_state.h5");
+      sim.write_restart("final_state.h5");
     }
   } catch (const SolverFailure& f) {
     status = "failed";
     reason = f.what();
-    summary["failure"] = {{"kind", f.kind}, {"id", f.id}, {"time_s", f.time}, {"reason", f.reason}};
+    failure = {{"kind", f.kind}, {"id", f.id}, {"time_s", f.time}, {"reason", f.reason}};
     exit_code = common::kExitRunFailed;
     spdlog::error("run stopped: {} (the last good output frame is on disk)", f.what());
   } catch (const common::CaseError&) {
@@ -269,41 +126,12 @@ int run_case(const CaseSpec& spec, const Options& opt) {
     exit_code = common::kExitRunFailed;
     spdlog::error("run stopped: {}", f.what());
   }
-  const double wall = common::wall_seconds() - wall0;
-  std::vector<common::Metric> metrics;
-  for (const auto& ms : spec.metrics) {
-    std::size_t i = 0;
-    while (spec.probes[i].name != ms.probe) ++i;
-    metrics.push_back(compute_metric(ms, series[i], relaxed[i]));
-  }
-  common::Metric eb;
-  eb.name = "energy_balance_error";
-  eb.value = max_balance_error;
-  eb.reference = 0.0;
-  eb.tolerance = 0.01;
-  eb.pass = max_balance_error <= 0.01;
-  eb.unit = "-";
-  eb.note = "max over outputs of |KE + IE + damping - W_ext - E0| / max(KE, IE, |W_ext|, E0)";
-  metrics.push_back(eb);
-  summary["status"] = status;
-  if (!reason.empty()) summary["reason"] = reason;
-  summary["wall_s"] = wall;
-  summary["steps"] = solver.steps();
-  summary["element_steps"] = solver.element_steps();
-  summary["element_steps_per_s"] = wall > 0 ? solver.element_steps() / wall : 0.0;
-  summary["t_end_s"] = solver.time();
-  const auto& e = solver.energies();
-  summary["energies"] = {{"kinetic_J", e.kinetic}, {"internal_J", e.internal}, {"internal_elastic_J", e.elastic()},
-                         {"internal_plastic_J", e.plastic}, {"hourglass_J", e.hourglass},
-                         {"external_work_J", e.external_work}, {"interface_work_J", e.interface_work},
-                         {"damping_work_J", e.damping_work}, {"energy_balance_error", e.balance_error()}};
-  summary["metrics"] = common::metrics_to_json(metrics);
-  bool all_pass = true;
-  for (const auto& m : metrics) all_pass = all_pass && m.pass;
-  summary["metrics_pass"] = all_pass;
-  common::write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
-  spdlog::info("{}: {} in {:.2f} s, {} steps; metrics {}", spec.name, status, wall, solver.steps(),
-               all_pass ? "pass" : "FAIL");
+  nlohmann::json summary = sim.summary(status, reason);
+  if (!relaxation.is_null()) summary["relaxation"] = relaxation;
+  if (!failure.is_null()) summary["failure"] = failure;
+  sim.write_summary(summary);
+  spdlog::info("{}: {} in {:.2f} s, {} steps; metrics {}", spec.name, status, summary["wall_s"].get<double>(),
+               solver.steps(), summary["metrics_pass"].get<bool>() ? "pass" : "FAIL");
   return exit_code;
 }
 
