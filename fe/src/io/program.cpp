@@ -24,6 +24,7 @@ struct Options {
   std::string case_file, out_dir, restart;
   int threads = 0;
   bool check = false;
+  bool plots = true;  ///< render the summary's plots as PNG at the end (/usr/bin/python3 + matplotlib)
 };
 
 template <int D>
@@ -132,6 +133,8 @@ int run_case(const CaseSpec& spec, const Options& opt) {
   sim.write_summary(summary);
   spdlog::info("{}: {} in {:.2f} s, {} steps; metrics {}", spec.name, status, summary["wall_s"].get<double>(),
                solver.steps(), summary["metrics_pass"].get<bool>() ? "pass" : "FAIL");
+  // The same pictures as a coupled run's (each metric's probe against its reference, the case's plots:).
+  if (opt.plots && summary.contains("plots") && !summary["plots"].empty()) common::render_plots(opt.out_dir);
   return exit_code;
 }
 
@@ -145,8 +148,11 @@ int run_program(int argc, char** argv) {
   app.add_option("--threads", opt.threads, "OpenMP threads (default: OMP_NUM_THREADS)")->check(CLI::PositiveNumber);
   app.add_option("--restart", opt.restart, "start the transient from this restart file (skips relaxation)");
   app.add_flag("--check", opt.check, "validate the case and exit");
+  bool no_plots = false;
+  app.add_flag("--no-plots", no_plots, "do not render the PNG plots");
   try {
     app.parse(argc, argv);
+    opt.plots = !no_plots;
     if (!opt.check && opt.out_dir.empty()) throw CLI::RequiredError("--out");
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
