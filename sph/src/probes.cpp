@@ -349,43 +349,44 @@ double ProbeSet<D>::evaluate(std::size_t k, const Solver<D>& s) const {
 
 // Shepard interpolation over the fluid block of the cell list (block 0): the neighbours of x lie in the
 // 3 (2D) or 9 (3D) ranges of its cell.
-template <int D>
-template <class K>
-double ProbeSet<D>::pressure_at(const Solver<D>& s, const K& kernel, const Vec<D>& x) const {
+namespace {
+/// Shepard (kernel-normalised) interpolation at x over the fluid particles within the support:
+/// sum_i f_i W_i V_i / sum_i W_i V_i with V_i = m_i / rho_i. Calls add(i, W_i V_i) for each; returns the
+/// normalising sum (0: no fluid near x, a dry point).
+template <int D, class K, class Add>
+Real shepard_sum(const Solver<D>& s, const K& kernel, const Vec<D>& x, Add&& add) {
   const auto& cl = s.cell_list();
-  if (!cl.inside(x)) return kNaN;
+  if (!cl.inside(x)) return 0;
   const auto& p = s.particles();
   const Real support2 = kernel.support() * kernel.support();
-  Real sum_w = 0, sum_pw = 0;
+  Real sum_w = 0;
   for (const auto& [b, e] : cl.neighbour_ranges(0, cl.cell_of(x)))
     for (std::uint32_t i = b; i < e; ++i) {
       const Real r2 = (x - p.x[i]).squaredNorm();
       if (r2 >= support2) continue;
       const Real w = kernel.value(std::sqrt(r2)) * p.mass[i] / p.rho[i];
       sum_w += w;
-      sum_pw += w * p.p[i];
+      add(i, w);
     }
+  return sum_w;
+}
+}  // namespace
+
+template <int D>
+template <class K>
+double ProbeSet<D>::pressure_at(const Solver<D>& s, const K& kernel, const Vec<D>& x) const {
+  const auto& p = s.particles();
+  Real sum_pw = 0;
+  const Real sum_w = shepard_sum(s, kernel, x, [&](std::uint32_t i, Real w) { sum_pw += w * p.p[i]; });
   return sum_w > 0 ? sum_pw / sum_w : kNaN;
 }
 
 template <int D>
 template <class K>
 Vec<D> ProbeSet<D>::velocity_at(const Solver<D>& s, const K& kernel, const Vec<D>& x, bool& wet) const {
-  const auto& cl = s.cell_list();
-  wet = false;
-  if (!cl.inside(x)) return Vec<D>::Zero();
   const auto& p = s.particles();
-  const Real support2 = kernel.support() * kernel.support();
-  Real sum_w = 0;
   Vec<D> sum_vw = Vec<D>::Zero();
-  for (const auto& [b, e] : cl.neighbour_ranges(0, cl.cell_of(x)))
-    for (std::uint32_t i = b; i < e; ++i) {
-      const Real r2 = (x - p.x[i]).squaredNorm();
-      if (r2 >= support2) continue;
-      const Real w = kernel.value(std::sqrt(r2)) * p.mass[i] / p.rho[i];
-      sum_w += w;
-      sum_vw += w * p.v[i];
-    }
+  const Real sum_w = shepard_sum(s, kernel, x, [&](std::uint32_t i, Real w) { sum_vw += w * p.v[i]; });
   wet = sum_w > 0;
   return wet ? Vec<D>(sum_vw / sum_w) : Vec<D>::Zero();
 }
