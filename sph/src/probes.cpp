@@ -394,17 +394,7 @@ Vec<D> ProbeSet<D>::velocity_at(const Solver<D>& s, const K& kernel, const Vec<D
 template <int D>
 template <class K>
 double ProbeSet<D>::fluid_fraction(const Solver<D>& s, const K& kernel, const Vec<D>& x) const {
-  const auto& cl = s.cell_list();
-  if (!cl.inside(x)) return 0.0;
-  const auto& p = s.particles();
-  const Real support2 = kernel.support() * kernel.support();
-  Real sum_w = 0;
-  for (const auto& [b, e] : cl.neighbour_ranges(0, cl.cell_of(x)))
-    for (std::uint32_t i = b; i < e; ++i) {
-      const Real r2 = (x - p.x[i]).squaredNorm();
-      if (r2 < support2) sum_w += kernel.value(std::sqrt(r2)) * p.mass[i] / p.rho[i];
-    }
-  return sum_w;
+  return shepard_sum(s, kernel, x, [](std::uint32_t, Real) {});  // sum_i W_i V_i alone
 }
 
 // The free surface on the vertical line: start 2h above the highest fluid particle near the line (or

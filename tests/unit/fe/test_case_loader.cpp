@@ -84,7 +84,10 @@ TEST(CaseLoader, UnknownDof) {
 
 namespace {
 std::string write_coupled(const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / "wavestrike_shared_keys_case.yaml";
+  // One file per test: ctest runs the tests of this file side by side.
+  const auto path = std::filesystem::temp_directory_path() /
+                    (std::string("wavestrike_shared_keys_") +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
