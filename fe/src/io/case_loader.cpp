@@ -564,9 +564,11 @@ CaseSpec parse(const CaseNode& root, bool embedded = false) {
   const int d = c.dimension;
 
   const auto t = root.map("time");
-  t.allow_keys({"end", "output_interval", "safety_factor", "max_step", "min_step_ratio"});
+  t.allow_keys({"end", "output_interval", "restart_interval", "safety_factor", "max_step", "min_step_ratio"});
   c.end_time = t.real("end", Bounds::non_negative());
   c.output_interval = t.real("output_interval", Bounds::positive());
+  // Stand-alone runs only: a coupled job's restarts follow the coupler's coupling.restart_interval.
+  if (t.has("restart_interval")) c.restart_interval = t.real("restart_interval", Bounds::positive());
   c.safety_factor = t.real_or("safety_factor", 0.9, {0.0, 1.0, true, false});
   if (t.has("max_step")) c.max_step = t.real("max_step", Bounds::positive());
   c.min_step_ratio = t.real_or("min_step_ratio", 1e-3, {0.0, 1.0, true, true});

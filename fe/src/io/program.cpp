@@ -1,7 +1,9 @@
 #include "wavestrike/fe/io/program.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <filesystem>
+#include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -23,6 +25,7 @@ namespace {
 struct Options {
   std::string case_file, out_dir, restart;
   int threads = 0;
+  std::int64_t stop_after_steps = -1;  ///< stop the transient after this many steps, as if killed (tests)
   bool check = false;
   bool plots = true;  ///< render the summary's plots as PNG at the end (/usr/bin/python3 + matplotlib)
 };
@@ -38,18 +41,37 @@ int run_case(const CaseSpec& spec, const Options& opt) {
               << solver.stable_time_step() << " s)\n";
     return 0;
   }
-  if (!opt.restart.empty() && !std::filesystem::exists(opt.restart)) {
-    spdlog::error("--restart {}: no such file", opt.restart);
-    return common::kExitBadInput;
+  const std::int64_t end_ticks = common::SimClock::to_ticks_nearest(spec.end_time);
+  if (!opt.restart.empty()) {
+    // Read before the output folder exists: a restart that cannot continue this case writes nothing.
+    if (!std::filesystem::exists(opt.restart)) {
+      spdlog::error("--restart {}: no such file", opt.restart);
+      return common::kExitBadInput;
+    }
+    try {
+      solver.read_restart(opt.restart);
+    } catch (const common::CaseError&) {
+      throw;  // another case's state: exit 2 from run_program
+    } catch (const std::exception& e) {
+      spdlog::error("--restart {}: {}", opt.restart, e.what());
+      return common::kExitBadInput;
+    }
+    // time.end is the run's end time, as in the SPH: a state from a periodic restart.h5 goes on to it, a
+    // relaxed one (t = 0) runs the whole transient.
+    if (solver.time_ticks() >= end_ticks && spec.end_time > 0) {
+      spdlog::error("{}: the restart time {} s of {} is not before time.end = {} s", spec.file, solver.time(),
+                    opt.restart, spec.end_time);
+      return common::kExitBadInput;
+    }
   }
   common::make_output_dir(opt.out_dir);
   const std::string dir = opt.out_dir;
   nlohmann::json relaxation, failure;
   std::string status = "ok", reason;
   int exit_code = 0;
+  double last_restart_s = std::nan("");  ///< time of the state in DIR/restart.h5
   try {
     if (!opt.restart.empty()) {
-      solver.read_restart(opt.restart);
       spdlog::info("restarted from {} at t = {} s", opt.restart, solver.time());
     } else if (spec.relaxation.enabled) {
       common::HistoryWriter relax_hist(dir + "/relaxation.csv",
@@ -67,6 +89,7 @@ int run_case(const CaseSpec& spec, const Options& opt) {
       sim.note_balance_error(relax_balance_error);
       relaxation = {{"converged", r.converged}, {"energy_balance_error", relax_balance_error}, {"pseudo_time_s", r.pseudo_time}, {"steps", r.steps},
                     {"peak_kinetic_J", r.peak_kinetic}, {"final_kinetic_J", r.final_kinetic}};
+      sim.write_restart("relaxed.h5");  // stays when the periodic restart.h5 moves on
       sim.write_restart("restart.h5");
       sim.sample_relaxed();
       if (!r.converged) {
@@ -86,13 +109,31 @@ int run_case(const CaseSpec& spec, const Options& opt) {
     };
     if (exit_code == 0) {
       const std::int64_t out_ticks = common::SimClock::to_ticks_nearest(spec.output_interval);
-      const std::int64_t end_ticks = common::SimClock::to_ticks_nearest(spec.end_time) + solver.time_ticks();
-      std::int64_t next_out = solver.time_ticks();
+      const std::int64_t restart_ticks = std::max<std::int64_t>(
+          1, common::SimClock::to_ticks_nearest(spec.restart_interval.value_or(spec.end_time / 4)));
+      auto next_multiple = [](std::int64_t t, std::int64_t every) { return (t / every + 1) * every; };
+      // A periodic restart lands on an output time, so a resumed run's outputs and steps are the ones the
+      // uninterrupted run takes from there (the steps depend only on the state and the next output time).
+      std::int64_t next_out = next_multiple(solver.time_ticks(), out_ticks);
+      std::int64_t next_restart = next_multiple(solver.time_ticks(), restart_ticks);
       common::ProgressLine progress(common::SimClock::seconds(end_ticks));
-      double dt_last = solver.stable_time_step();
+      // The history's dt column: a run resumed mid-transient goes on with its restart's last step; a run
+      // starting the transient (t = 0, relaxed or not) shows the stable step it starts with.
+      double dt_last = solver.time_ticks() > 0 && solver.last_step() > 0 ? solver.last_step() : solver.stable_time_step();
       output(dt_last);
-      next_out += out_ticks;
+      // A last good state on disk from the first step on.
+      sim.write_restart("restart.h5");
+      last_restart_s = solver.time();
+      const std::int64_t first_step = solver.steps();
       while (solver.time_ticks() < end_ticks) {
+        if (opt.stop_after_steps >= 0 && solver.steps() - first_step >= opt.stop_after_steps) {
+          // As if the run were killed here: nothing more is written but the summary; restart.h5 holds the
+          // last periodic state.
+          status = "stopped";
+          reason = fmt::format("--stop-after-steps {} at t = {} s", opt.stop_after_steps, solver.time());
+          spdlog::warn("{}; the last good state is {}/restart.h5 at t = {} s", reason, dir, last_restart_s);
+          break;
+        }
         // Equal steps up to the next output time instead of one clipped step: the central difference with a
         // long-short-long step sequence near the critical step is unstable (seen on the cantilever at a
         // safety factor of 0.8), so the interval is cut into n = ceil(remaining / dt_stable) equal steps.
@@ -107,18 +148,26 @@ int run_case(const CaseSpec& spec, const Options& opt) {
         if (solver.time_ticks() >= next_out || solver.time_ticks() >= end_ticks) {
           output(dt_last);
           while (next_out <= solver.time_ticks()) next_out += out_ticks;
+          if (solver.time_ticks() >= next_restart || solver.time_ticks() >= end_ticks) {
+            sim.write_restart("restart.h5");
+            last_restart_s = solver.time();
+            next_restart = next_multiple(solver.time_ticks(), restart_ticks);
+          }
         }
         progress.update(solver.time(), solver.steps());
       }
       progress.finish(solver.time(), solver.steps());
-      sim.write_restart("final_state.h5");
+      if (status != "stopped") sim.write_restart("final_state.h5");
     }
   } catch (const SolverFailure& f) {
     status = "failed";
     reason = f.what();
     failure = {{"kind", f.kind}, {"id", f.id}, {"time_s", f.time}, {"reason", f.reason}};
     exit_code = common::kExitRunFailed;
-    spdlog::error("run stopped: {} (the last good output frame is on disk)", f.what());
+    spdlog::error("run stopped: {} (the last good output frame is on disk{})", f.what(),
+                  std::isnan(last_restart_s) ? std::string()
+                                             : fmt::format("; the last good state is {}/restart.h5 at t = {} s",
+                                                           dir, last_restart_s));
   } catch (const common::CaseError&) {
     throw;  // bad input found late (restart of another case): exit 2 from run_program
   } catch (const std::exception& f) {
@@ -130,6 +179,8 @@ int run_case(const CaseSpec& spec, const Options& opt) {
   nlohmann::json summary = sim.summary(status, reason);
   if (!relaxation.is_null()) summary["relaxation"] = relaxation;
   if (!failure.is_null()) summary["failure"] = failure;
+  if (!opt.restart.empty()) summary["restart_from"] = opt.restart;
+  if (!std::isnan(last_restart_s)) summary["restart_time_s"] = last_restart_s;
   sim.write_summary(summary);
   spdlog::info("{}: {} in {:.2f} s, {} steps; metrics {}", spec.name, status, summary["wall_s"].get<double>(),
                solver.steps(), summary["metrics_pass"].get<bool>() ? "pass" : "FAIL");
@@ -146,8 +197,11 @@ int run_program(int argc, char** argv) {
   app.add_option("case", opt.case_file, "case file (YAML)")->required();
   app.add_option("--out", opt.out_dir, "output folder (summary.json, history.csv, *.h5/*.xdmf, restart.h5)");
   app.add_option("--threads", opt.threads, "OpenMP threads (default: OMP_NUM_THREADS)")->check(CLI::PositiveNumber);
-  app.add_option("--restart", opt.restart, "start the transient from this restart file (skips relaxation)");
+  app.add_option("--restart", opt.restart, "start from this restart file (skips relaxation): a relaxed state runs the transient, a periodic restart.h5 goes on to time.end");
   app.add_flag("--check", opt.check, "validate the case and exit");
+  app.add_option("--stop-after-steps", opt.stop_after_steps,
+                 "stop the transient after N steps as if the run were killed (tests of the periodic restart)")
+      ->check(CLI::NonNegativeNumber);
   bool no_plots = false;
   app.add_flag("--no-plots", no_plots, "do not render the PNG plots");
   try {

@@ -187,6 +187,9 @@ struct CaseSpec {
   std::string file, name, description;
   int dimension = 2;
   double end_time = 0, output_interval = 0, safety_factor = 0.9;
+  /// time.restart_interval [s]: the stand-alone run writes restart.h5 at the first output at or after each
+  /// multiple of it (unset: end_time / 4). The coupled job's restarts follow coupling.restart_interval.
+  std::optional<double> restart_interval;
   std::optional<double> max_step;  ///< upper bound on the step [s]
   double min_step_ratio = 1e-3;    ///< fail when dt < ratio * initial dt
   bool write_fields = true;

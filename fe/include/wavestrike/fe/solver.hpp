@@ -83,6 +83,8 @@ class Solver {
   /// Stable step [s]: safety factor x the smallest element step (and discrete springs), capped by
   /// time.max_step. Infinite-free: always finite (the case loader requires max_step without elements).
   Real stable_time_step() const;
+  /// The last step taken [s] (restored by read_restart); 0 before the first step.
+  Real last_step() const { return dt_prev_; }
   /// Forces on the interface nodes [N], D per node; held constant until the next call.
   void set_interface_forces(const std::vector<Real>& forces);
   /// n_sub steps of dt_sub (rounded down to whole ticks). Throws SolverFailure (state left at the last good
