@@ -23,3 +23,9 @@ target_link_libraries(wavestrike PRIVATE wavestrike::coupler CLI11::CLI11 nlohma
   wavestrike::build_flags)
 # `wavestrike sweep` draws sweep.png with this script (--plot-script overrides it).
 target_compile_definitions(wavestrike PRIVATE WAVESTRIKE_PLOT_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
+
+if(WAVESTRIKE_BUILD_BENCHMARKS)
+  # One hop of the coupling link, spinning or sleeping (docs/notes/issue-10.md, the overhead figures).
+  add_executable(wavestrike-link-bench bench/link_hop_bench.cpp)
+  target_link_libraries(wavestrike-link-bench PRIVATE wavestrike::coupling CLI11::CLI11 wavestrike::build_flags)
+endif()
