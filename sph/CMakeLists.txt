@@ -11,7 +11,8 @@ add_library(wavestrike_sph
   src/run.cpp
   src/simulation.cpp
   src/solver.cpp
-  src/thread_tuner.cpp)
+  src/thread_tuner.cpp
+  src/wave_maker.cpp)
 add_library(wavestrike::sph ALIAS wavestrike_sph)
 target_include_directories(wavestrike_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wavestrike_sph PUBLIC wavestrike::common Eigen3::Eigen OpenMP::OpenMP_CXX

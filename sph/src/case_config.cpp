@@ -115,10 +115,47 @@ Shape parse_shape(const CaseNode& item, int dim, std::initializer_list<const cha
   return s;
 }
 
-WallMotion parse_motion(const CaseNode& m, const std::string& name, int dim) {
+// A piston wave maker: `wave: regular` (height, period, order 1 or 2) or `wave: focused` (crest_amplitude,
+// f_min, f_max, components, x_focus, t_focus); `depth` the still-water depth at the paddle; `ramp` [s]
+// (default two periods of the wave, or of the group's middle frequency); `direction` the paddle's axis.
+PistonWave parse_piston_wave(const CaseNode& m, int dim, Real g) {
+  const std::string kind = m.choice("wave", {"regular", "focused"});
+  const Real depth = m.real("depth", Bounds::positive());
+  PistonWave w;
+  try {
+    if (kind == "regular") {
+      m.allow_keys({"type", "wave", "depth", "height", "period", "order", "ramp", "direction", "start"});
+      const Real period = m.real("period", Bounds::positive());
+      const int order = static_cast<int>(m.integer_or("order", 1, Bounds::closed(1, 2)));
+      w = regular_piston_wave(m.real("height", Bounds::positive()), period, depth, g, order,
+                              m.real_or("ramp", 2 * period, Bounds::non_negative()));
+    } else {
+      m.allow_keys({"type", "wave", "depth", "crest_amplitude", "f_min", "f_max", "components", "x_focus",
+                    "t_focus", "ramp", "direction", "start"});
+      const Real f_min = m.real("f_min", Bounds::positive());
+      const Real f_max = m.real("f_max", Bounds::positive());
+      if (f_max < f_min) m.fail("f_max", "must not be below f_min");
+      w = focused_piston_group(m.real("crest_amplitude", Bounds::positive()), f_min, f_max,
+                               static_cast<int>(m.integer_or("components", 20, Bounds::closed(1, 1000))),
+                               m.real("x_focus", Bounds::non_negative()), m.real("t_focus", Bounds::positive()),
+                               depth, g, m.real_or("ramp", 4 / (f_min + f_max), Bounds::non_negative()));
+    }
+  } catch (const std::invalid_argument& e) {
+    m.fail(kind == "regular" ? "order" : "wave", e.what());
+  }
+  std::array<Real, 3> dir{1, 0, 0};
+  if (m.has("direction")) dir = vec3(m, "direction", dim);
+  const Real n = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+  if (!(n > 0)) m.fail("direction", "must not be the zero vector");
+  for (auto& d : dir) d /= n;
+  w.direction = dir;
+  return w;
+}
+
+WallMotion parse_motion(const CaseNode& m, const std::string& name, int dim, Real g) {
   WallMotion w;
   w.name = name;
-  const std::string type = m.choice("type", {"fixed", "linear", "sinusoidal"});
+  const std::string type = m.choice("type", {"fixed", "linear", "sinusoidal", "piston_wave"});
   if (type == "linear") {
     m.allow_keys({"type", "velocity", "start"});
     w.type = WallMotion::Type::linear;
@@ -129,10 +166,15 @@ WallMotion parse_motion(const CaseNode& m, const std::string& name, int dim) {
     w.amplitude = vec3(m, "amplitude", dim);
     w.period = m.real("period", Bounds::positive());
     w.phase = m.real_or("phase", 0.0) * std::numbers::pi / 180.0;  // degrees in the case file
+  } else if (type == "piston_wave") {
+    if (!(g > 0)) m.fail("type", "a piston wave maker needs gravity (fluid.gravity)");
+    w.type = WallMotion::Type::piston_wave;
+    w.wave = parse_piston_wave(m, dim, g);
   } else {
     m.allow_keys({"type"});
   }
   w.start = m.real_or("start", 0.0, Bounds::non_negative());
+  w.wave.start = w.start;
   return w;
 }
 
@@ -282,6 +324,8 @@ std::array<Real, 3> WallMotion::displacement(Real t) const {
   const Real s = t - start;
   std::array<Real, 3> d{0, 0, 0};
   if (s <= 0) return d;
+  if (type == Type::piston_wave)
+    for (int k = 0; k < 3; ++k) d[k] = wave.stroke(t) * wave.direction[k];
   if (type == Type::linear)
     for (int k = 0; k < 3; ++k) d[k] = velocity[k] * s;
   if (type == Type::sinusoidal) {
@@ -296,6 +340,8 @@ std::array<Real, 3> WallMotion::velocity_at(Real t) const {
   std::array<Real, 3> v{0, 0, 0};
   if (s <= 0) return v;
   if (type == Type::linear) v = velocity;
+  if (type == Type::piston_wave)
+    for (int k = 0; k < 3; ++k) v[k] = wave.stroke_rate(t) * wave.direction[k];
   if (type == Type::sinusoidal) {
     const Real w = 2 * std::numbers::pi / period;
     for (int k = 0; k < 3; ++k) v[k] = amplitude[k] * w * std::cos(w * s + phase);
@@ -306,6 +352,8 @@ std::array<Real, 3> WallMotion::velocity_at(Real t) const {
 std::array<Real, 3> WallMotion::acceleration_at(Real t) const {
   const Real s = t - start;
   std::array<Real, 3> a{0, 0, 0};
+  if (s > 0 && type == Type::piston_wave)
+    for (int k = 0; k < 3; ++k) a[k] = wave.stroke_accel(t) * wave.direction[k];
   if (s <= 0 || type != Type::sinusoidal) return a;
   const Real w = 2 * std::numbers::pi / period;
   for (int k = 0; k < 3; ++k) a[k] = -amplitude[k] * w * w * std::sin(w * s + phase);
@@ -326,7 +374,7 @@ SphCase load_sph_case(const std::string& path) { return parse_sph_case(CaseNode:
 SphCase parse_sph_case(const CaseNode& root) {
   std::vector<std::string> top{"name",  "dimension", "gravity", "time",   "fluid",  "numerics",
                                "geometry", "motions", "relaxation", "checks", "analysis", "contact",
-                               "probes", "metrics"};
+                               "probes", "metrics", "damping_zones"};
   for (const auto& k : foreign_top_level_keys()) top.push_back(k);
   root.allow_keys(top);
 
@@ -380,7 +428,21 @@ SphCase parse_sph_case(const CaseNode& root) {
     for (const auto& kv : m->yaml()) {
       const std::string name = kv.first.as<std::string>();
       if (name == "fixed") m->fail(name, "'fixed' is reserved for walls that do not move");
-      c.motions.push_back(parse_motion(m->map(name), name, dim));
+      c.motions.push_back(parse_motion(m->map(name), name, dim, c.gravity_magnitude()));
+    }
+  }
+
+  if (root.has("damping_zones")) {
+    for (const CaseNode& z : root.sequence("damping_zones")) {
+      z.allow_keys({"from", "to", "strength"});
+      DampingZone dz;
+      dz.from = vec3(z, "from", dim);
+      dz.to = vec3(z, "to", dim);
+      Real len2 = 0;
+      for (int q = 0; q < 3; ++q) len2 += (dz.to[q] - dz.from[q]) * (dz.to[q] - dz.from[q]);
+      if (!(len2 > 0)) z.fail("to", "must differ from `from` (the zone runs from `from` to `to`)");
+      dz.strength = z.real_or("strength", 10.0, Bounds::positive());
+      c.damping_zones.push_back(dz);
     }
   }
 

@@ -70,6 +70,8 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
   spdlog::info("case '{}' ({}D): {} fluid + {} wall particles, dp = {} m, h = {} m, c0 = {} m/s, dt0 = {:.3g} s",
                c.name, D, s0.fluid_count(), s0.wall_count(), c.dp, c.h(), c.c0, dt0);
   for (const auto& w : c.warnings) spdlog::warn("{}: {}", c.file, w);
+  for (const auto& m : c.motions)
+    if (m.type == WallMotion::Type::piston_wave) spdlog::info("wave maker '{}': {}", m.name, m.wave.description);
   if (opt.check_only) {
     const double steps = (c.t_end - s0.clock().time()) / dt0;
     std::printf("case: %s (%s)\n", c.name.c_str(), c.file.c_str());
@@ -87,6 +89,11 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
                   c.contact_capacity.peak_distance / c.dp,
                   c.contact.stiffness_from_gap() ? fmt::format(", gap {:g} dp at {:g} Pa", c.contact.gap,
                                                                c.contact.design_pressure).c_str() : "");
+    for (const auto& m : c.motions)
+      if (m.type == WallMotion::Type::piston_wave) std::printf("wave maker %s: %s\n", m.name.c_str(), m.wave.description.c_str());
+    for (const auto& z : c.damping_zones)
+      std::printf("damping zone: from (%g, %g, %g) to (%g, %g, %g), strength %g 1/s\n", z.from[0], z.from[1], z.from[2],
+                  z.to[0], z.to[1], z.to[2], z.strength);
     std::printf("check: ok\n");
     return 0;
   }

@@ -62,6 +62,12 @@ std::vector<typename Simulation<D>::Column> Simulation<D>::history_columns() con
   std::vector<Column> cols{{"t", "s"}, {"kinetic_energy", D == 2 ? "J/m" : "J"}, {"max_velocity", "m/s"}, {"dt", "s"}};
   if (c_.surge_front.enabled) cols.push_back({"front_x", "m"});
   if (c_.hydrostatic.enabled) cols.push_back({"surface_level", "m"});
+  // Each wave maker's stroke and its rate (issue 13: the paddle's motion beside the waves it makes).
+  for (const auto& m : c_.motions)
+    if (m.type == WallMotion::Type::piston_wave) {
+      cols.push_back({m.name + ".stroke", "m"});
+      cols.push_back({m.name + ".stroke_rate", "m/s"});
+    }
   // Before the transient the probes are not bound yet: their columns come from a set bound now.
   const auto probe_cols = probes_ ? probes_->columns() : ProbeSet<D>(c_, solver_).columns();
   cols.insert(cols.end(), probe_cols.begin(), probe_cols.end());
@@ -139,6 +145,11 @@ std::vector<double> Simulation<D>::history_values() {
       }
     }
   }
+  for (const auto& m : c_.motions)
+    if (m.type == WallMotion::Type::piston_wave) {
+      row.push_back(m.wave.stroke(solver_.clock().time()));
+      row.push_back(m.wave.stroke_rate(solver_.clock().time()));
+    }
   if (transient) {
     for (double v : probes_->values(solver_)) row.push_back(v);
   } else {

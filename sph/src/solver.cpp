@@ -533,13 +533,27 @@ void Solver<D>::step(std::int64_t dt_ticks) {
   const Real span = euler ? dt : dt_prev_ + dt;
   const Real half_dt2 = 0.5 * dt * dt;
   const Real damp = damping_ > 0 ? std::exp(-damping_ * dt) : 1.0;  // relaxation: unconditionally stable
+  const auto& zones = c_.damping_zones;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p_.is_fluid(i)) continue;
     const Vec<D> v_n = p_.v[i];
     const Real rho_n = p_.rho[i];
+    // Wave absorbers (case_config.hpp DampingZone): exp(-strength xi^2 dt) where x^n lies in a zone.
+    Real damp_i = damp;
+    for (const DampingZone& z : zones) {
+      Real along = 0, len2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const Real e = z.to[d] - z.from[d];
+        along += (p_.x[i][d] - z.from[d]) * e;
+        len2 += e * e;
+      }
+      if (along <= 0) continue;
+      const Real xi = std::min<Real>(along / len2, 1);
+      damp_i *= std::exp(-z.strength * xi * xi * dt);
+    }
     p_.x[i] += dt * v_n + half_dt2 * p_.a[i];
-    p_.v[i] = ((euler ? v_n : p_.v_prev[i]) + span * p_.a[i]) * damp;
+    p_.v[i] = ((euler ? v_n : p_.v_prev[i]) + span * p_.a[i]) * damp_i;
     p_.rho[i] = (euler ? rho_n : p_.rho_prev[i]) + span * p_.drho[i];
     p_.v_prev[i] = v_n;
     p_.rho_prev[i] = rho_n;

@@ -8,9 +8,11 @@ add_executable(test_sph_unit
   test_geometry.cpp
   test_thread_tuner.cpp
   test_probes.cpp
-  test_simulation.cpp)
+  test_simulation.cpp
+  test_wave_maker.cpp)
 target_link_libraries(test_sph_unit PRIVATE wavestrike::sph wavestrike::common GTest::gtest_main
   wavestrike::build_flags)
+target_compile_definitions(test_sph_unit PRIVATE WAVESTRIKE_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
 gtest_discover_tests(test_sph_unit
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

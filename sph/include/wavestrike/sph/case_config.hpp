@@ -12,22 +12,34 @@
 #include "wavestrike/sph/contact.hpp"
 #include "wavestrike/sph/geometry.hpp"
 #include "wavestrike/sph/kernels.hpp"
+#include "wavestrike/sph/wave_maker.hpp"
 
 namespace wavestrike::sph {
 
 /// Prescribed motion of a wall (piston wave maker, moving gate). Displacement from the start position:
 ///   linear:     d(t) = velocity * (t - start)                          for t > start
 ///   sinusoidal: d(t) = amplitude * [sin(w (t - start) + phase) - sin(phase)],  w = 2 pi / period
+///   piston_wave: d(t) = X(t) * direction, X the stroke of a piston wave maker (wave_maker.hpp)
 struct WallMotion {
-  enum class Type { fixed, linear, sinusoidal };
+  enum class Type { fixed, linear, sinusoidal, piston_wave };
   std::string name;
   Type type = Type::fixed;
   std::array<Real, 3> velocity{}, amplitude{};
   Real period = 1, phase = 0, start = 0;
+  PistonWave wave;  ///< piston_wave only
 
   std::array<Real, 3> displacement(Real t) const;
   std::array<Real, 3> velocity_at(Real t) const;
   std::array<Real, 3> acceleration_at(Real t) const;
+};
+
+/// A wave-absorbing damping zone (`damping_zones:`): from `from` to `to` the fluid's velocity is relaxed
+/// towards zero, v <- v exp(-strength w(xi) dt), w = xi^2 with xi the position's fraction of the way from
+/// `from` to `to` (0 before, 1 beyond): a smooth start that reflects little (as DualSPHysics' damping
+/// zone; Altomare et al. 2017, Coastal Eng. 127). About a wavelength long.
+struct DampingZone {
+  std::array<Real, 3> from{}, to{};
+  Real strength = 10;  ///< [1/s]
 };
 
 struct WallRegion {
@@ -135,6 +147,7 @@ struct SphCase {
   std::vector<Shape> fluid;
   std::vector<WallRegion> walls;
   std::vector<WallMotion> motions;  ///< motions[0] is "fixed"
+  std::vector<DampingZone> damping_zones;  ///< `damping_zones:` wave absorbers (empty: none)
   RelaxationSettings relaxation;
   FailureChecks checks;
   HydrostaticAnalysis hydrostatic;
