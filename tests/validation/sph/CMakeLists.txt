@@ -26,3 +26,26 @@ set_tests_properties(sph.validation.DambreakPressure2D.arrival PROPERTIES LABELS
                      FIXTURES_REQUIRED sph_dambreak_pressure_2d)
 set_tests_properties(sph.validation.DambreakPressure2D.peak_plateau PROPERTIES LABELS validation TIMEOUT 120
                      FIXTURES_REQUIRED sph_dambreak_pressure_2d WILL_FAIL TRUE)
+# Regular waves in a flume (cases/wave_flume_2d, issue 13) at H/dp = 3: one run, then the figures of
+# scripts/wave_flume_analysis.py against the issue's thresholds (FORMULAS.md 7.2's recommended pass):
+# period within 1 % and reflection below 10 % are met; the height within 5 %, its decay below 5 % over three
+# wavelengths and the wavelength within 2 % are missed at this spacing (the README's table) and marked
+# as the expected failure they are.
+set(wave_flume_out ${CMAKE_CURRENT_BINARY_DIR}/wave_flume_2d_dp_0.02)
+add_test(NAME sph.validation.WaveFlume2D.run
+         COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=2 $<TARGET_FILE:wavestrike-sph>
+                 ${PROJECT_SOURCE_DIR}/cases/wave_flume_2d/dp_0.02.yaml --out ${wave_flume_out} --no-plots)
+add_test(NAME sph.validation.WaveFlume2D.period_reflection
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wave_flume_analysis.py
+                 ${PROJECT_SOURCE_DIR}/cases/wave_flume_2d/dp_0.02.yaml ${wave_flume_out} --no-plot
+                 --require period_error:0.01 --require reflection_coefficient:0.10)
+add_test(NAME sph.validation.WaveFlume2D.height_decay_wavelength
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wave_flume_analysis.py
+                 ${PROJECT_SOURCE_DIR}/cases/wave_flume_2d/dp_0.02.yaml ${wave_flume_out} --no-plot
+                 --require wave_height_error:0.05 --require height_decay:0.05 --require wavelength_error:0.02)
+set_tests_properties(sph.validation.WaveFlume2D.run PROPERTIES LABELS validation_long TIMEOUT 2400
+                     FIXTURES_SETUP sph_wave_flume_2d)
+set_tests_properties(sph.validation.WaveFlume2D.period_reflection PROPERTIES LABELS validation_long TIMEOUT 120
+                     FIXTURES_REQUIRED sph_wave_flume_2d)
+set_tests_properties(sph.validation.WaveFlume2D.height_decay_wavelength PROPERTIES LABELS validation_long
+                     TIMEOUT 120 FIXTURES_REQUIRED sph_wave_flume_2d WILL_FAIL TRUE)

@@ -1,0 +1,33 @@
+# Regular waves in a 2D flume from a piston paddle (issue 13): T = 1.2 s, H = 0.06 m in h = 0.4 m
+# (kh = 1.298, L = 1.936 m, H/S = 1.240: FORMULAS.md 7.1's worked example), second order (Madsen), a
+# damping zone one wavelength long at the far end. Gauges 1, 2, 2.25, 3 and 4 wavelengths from the paddle;
+# scripts/wave_flume_analysis.py turns history.csv into the wave height, period, wavelength, decay and
+# reflection figures against linear/Stokes theory. See README.md.
+name: wave_flume_2d
+dimension: 2
+time: {end: 19.0, output_interval: 0.02, fields_interval: 0.5}
+fluid:
+  density: 1000
+  sound_speed: 20          # 10 sqrt(g (h + H)): Mach 0.1 at the shallow-water speed
+  gravity: [0, -9.81]
+numerics:
+  particle_spacing: 0.01   # H/dp = 6
+  kernel: wendland_c2
+motions:
+  paddle: {type: piston_wave, wave: regular, depth: 0.4, height: 0.06, period: 1.2, order: 2, ramp: 2.4}
+damping_zones:
+  - {from: [8.7, 0], to: [10.6, 0], strength: 5.0}
+geometry:
+  domain: {min: [-0.3, -0.1], max: [10.8, 0.8]}
+  fluid:
+    - box: {min: [0.0, 0.0], max: [10.6, 0.4]}
+  walls:
+    - tank: {min: [-0.2, 0.0], max: [10.6, 0.6], layers: 3, open_top: true}
+    - box: {min: [-0.03, 0.0], max: [0.0, 0.6]}
+      motion: paddle
+probes:
+  - {name: g_1L, type: wave_gauge, position: [1.936], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
+  - {name: g_2L, type: wave_gauge, position: [3.872], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
+  - {name: g_2.25L, type: wave_gauge, position: [4.356], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
+  - {name: g_3L, type: wave_gauge, position: [5.808], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
+  - {name: g_4L, type: wave_gauge, position: [7.744], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
