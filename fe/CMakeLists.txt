@@ -22,7 +22,7 @@ target_link_libraries(wavestrike_fe
 
 # The program alone links the coupling client (coupled_run.cpp): the FE library never sees MPI.
 add_executable(wavestrike-fe main.cpp coupled_run.cpp)
-target_link_libraries(wavestrike-fe PRIVATE wavestrike::fe wavestrike::coupling CLI11::CLI11 wavestrike::build_flags)
+target_link_libraries(wavestrike-fe PRIVATE wavestrike::fe wavestrike::structure wavestrike::build_flags)
 
 if(WAVESTRIKE_BUILD_BENCHMARKS)
   add_executable(wavestrike-fe-bench bench/bench_shells.cpp)

@@ -1,18 +1,17 @@
 #include "coupled_run.hpp"
 
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
+#include <fmt/format.h>
 
-#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "wavestrike/common/case_file.hpp"
 #include "wavestrike/common/logging.hpp"
 #include "wavestrike/common/run_output.hpp"
-#include "wavestrike/coupling/participant.hpp"
 #include "wavestrike/fe/case_spec.hpp"
 #include "wavestrike/fe/simulation.hpp"
+#include "wavestrike/structure/backend.hpp"
 
 namespace wavestrike::fe {
 
@@ -26,136 +25,132 @@ bool is_coupled_case(const std::string& case_file) {
 
 namespace {
 
-using coupling::Participant;
-
+/// wavestrike-fe behind the structure back-end seam (adapters/structure/backend.hpp): the case's
+/// Simulation (probes as history columns, metrics, fields, summary, in the stand-alone program's layout
+/// with the coupling columns) advanced by the coupler's windows.
 template <int D>
-int run_windows(Participant& part, const CaseSpec& spec, double contact_thickness, const std::string& out_dir,
-                double relaxation_damping, const std::string& restart) {
-  // The case's probes (history columns), metrics, fields and summary, as in the stand-alone program, in
-  // the same layout (with the coupling columns); made before a restart is read, so that rotations count
-  // from the case's initial orientation.
-  std::optional<Simulation<D>> sim;
-  try {
-    sim.emplace(spec, out_dir, /*coupled=*/true, /*relaxed_default=*/0.0);
-    if (part.rank() == 0) common::make_output_dir(out_dir);
-  } catch (const std::exception& e) {
-    part.abort(std::string("FE set-up failed: ") + e.what());
-  }
-  Solver<D>& s = sim->solver();
-  if (!restart.empty()) {
-    // A transient from the relaxed state of an earlier job (wavestrike run --restart): the state at the
-    // end of its relaxation, then what the uninterrupted job does when the relaxation ends. Or the
-    // transient of an earlier job resumed from its periodic restart.h5 (wavestrike run --resume).
+class FeBackend final : public structure::Backend {
+ public:
+  FeBackend(const CaseSpec& spec, const std::string& out_dir, double relaxation_damping, bool root)
+      : damping_(relaxation_damping), root_(root) {
+    // Made before a restart is read, so that rotations count from the case's initial orientation.
     try {
-      s.read_restart(restart);
-      // A relaxed state (relaxed.h5) starts the transient; a transient one (restart.h5) goes on.
-      if (s.phase() == Phase::relaxation) s.end_relaxation();
+      sim_.emplace(spec, out_dir, /*coupled=*/true, /*relaxed_default=*/0.0);
+      if (root) common::make_output_dir(out_dir);
     } catch (const std::exception& e) {
-      part.abort(std::string("FE restart failed: ") + e.what());
+      throw std::runtime_error(std::string("FE set-up failed: ") + e.what());
     }
   }
-  // Interface nodes: their contact volume is the tributary area times the contact layer thickness
-  // (contact.dp_avg), the V_j of the Cranfield contact potential.
-  const auto& ids_int = s.interface_nodes();
-  std::vector<std::int64_t> ids(ids_int.begin(), ids_int.end());
-  std::vector<double> pos, vel, volumes;
-  s.positions(pos);
-  for (double a : s.interface_area()) volumes.push_back(a * contact_thickness);
-  if (ids.empty()) part.abort(spec.file + ": the structure has no interface nodes (a rigid body or a contact: true part)");
-  part.set_interface_nodes(ids, pos, volumes, D);
-  part.initialize();
 
-  sim->open_history();
-  coupling::Phase phase = part.setup().relaxation_ticks > 0 ? coupling::Phase::relaxation : coupling::Phase::transient;
-  if (phase == coupling::Phase::relaxation) s.set_phase(Phase::relaxation, relaxation_damping);
-  long long windows = 0;
-  double sub_steps = 0;
-  s.velocities(vel);
-  double dt_fe_sent = s.stable_time_step();
-  while (auto w = part.exchange_structure(pos, vel, dt_fe_sent)) {
-    // Never step past the stable step this window was planned with (Window::sub_step_violation).
-    if (const std::string bad = w->sub_step_violation(dt_fe_sent); !bad.empty()) part.abort(bad);
-    if (w->phase != phase) {
-      phase = w->phase;
-      s.end_relaxation();
-      s.set_phase(Phase::transient);
-    }
-    s.set_interface_forces(part.forces());
+  structure::InterfaceNodes interface_nodes() override {
+    Solver<D>& s = sim_->solver();
+    structure::InterfaceNodes n;
+    n.dim = D;
+    n.ids.assign(s.interface_nodes().begin(), s.interface_nodes().end());
+    if (n.ids.empty())
+      throw std::runtime_error(sim_->spec().file +
+                               ": the structure has no interface nodes (a rigid body or a contact: true part)");
+    s.positions(n.positions);
+    n.areas.assign(s.interface_area().begin(), s.interface_area().end());
+    return n;
+  }
+
+  structure::Phase read_restart(const std::string& file) override {
+    Solver<D>& s = sim_->solver();
+    s.read_restart(file);
+    return s.phase() == Phase::relaxation ? structure::Phase::relaxation : structure::Phase::transient;
+  }
+  void write_restart(const std::string& file) override { sim_->solver().write_restart(file); }
+
+  void set_relaxation(bool on) override {
+    if (on)
+      sim_->solver().set_phase(Phase::relaxation, damping_);
+    else
+      sim_->solver().end_relaxation();
+  }
+
+  double stable_time_step() override { return sim_->solver().stable_time_step(); }
+  void interface_state(std::vector<double>& x, std::vector<double>& v) override {
+    sim_->solver().positions(x);
+    sim_->solver().velocities(v);
+  }
+
+  void advance(const structure::Window& w, std::span<const double> forces) override {
+    Solver<D>& s = sim_->solver();
+    forces_.assign(forces.begin(), forces.end());
+    s.set_interface_forces(forces_);
     try {
-      for (int k = 0; k < w->n_sub; ++k) {
-        const std::int64_t t0 = k == 0 ? w->t_ticks : w->sub_step_end_ticks(k);
-        s.step_ticks(w->sub_step_end_ticks(k + 1) - t0);
+      for (int k = 0; k < w.n_sub; ++k) {
+        const std::int64_t t0 = k == 0 ? w.t_ticks : w.sub_step_end_ticks(k);
+        s.step_ticks(w.sub_step_end_ticks(k + 1) - t0);
       }
     } catch (const std::exception& e) {
-      part.abort(fmt::format("t = {:.6g} s: {}", s.time(), e.what()));
-    }
-    ++windows;
-    sub_steps += w->n_sub;
-    dt_fe_sent = s.stable_time_step();
-    s.positions(pos);
-    s.velocities(vel);
-    const bool transient = phase == coupling::Phase::transient;
-    if (w->write_output || w->ends_phase || w->ends_run) {
-      sim->record(w->dt() / w->n_sub, transient, transient ? 1.0 : 0.0, static_cast<double>(w->n_sub));
-      // Field frames at the transient's outputs, as the stand-alone run writes them.
-      if (transient && part.rank() == 0) sim->write_fields();
-    }
-    // At the relaxation's end (relaxed.h5 too), periodically in the transient, and at the end: restart.h5
-    // is then a state the job can be resumed from (wavestrike run --resume).
-    if (w->write_restart || w->ends_run) {
-      sim->write_restart("restart.h5");
-      if (w->write_restart && !transient) sim->write_restart("relaxed.h5");
+      throw structure::Failure(fmt::format("t = {:.6g} s: {}", s.time(), e.what()));
     }
   }
-  if (part.rank() == 0) {
-    nlohmann::json j = sim->summary("ok");
-    j["coupled"] = true;
-    j["windows"] = windows;
-    j["mean_n_sub"] = windows ? sub_steps / windows : 0.0;
-    j["interface_work"] = s.interface_work();
-    j["energies"]["max_energy_balance_error_transient"] = sim->max_balance_error();
-    sim->write_summary(j);
+  std::int64_t time_ticks() const override { return sim_->solver().time_ticks(); }
+
+  structure::Energies energies() const override {
+    const auto& e = sim_->solver().energies();
+    structure::Energies out;
+    out.kinetic = e.kinetic;
+    out.internal = e.internal;
+    out.external_work = e.external_work;
+    out.interface_work = e.interface_work;
+    return out;
   }
-  part.finalize();
+
+  void start() override { sim_->open_history(); }
+
+  void output(const structure::Window& w) override {
+    const bool transient = w.phase == structure::Phase::transient;
+    sim_->record(w.dt() / w.n_sub, transient, transient ? 1.0 : 0.0, static_cast<double>(w.n_sub));
+    // Field frames at the transient's outputs, as the stand-alone run writes them.
+    if (transient && root_) sim_->write_fields();
+  }
+
+  nlohmann::json summary() override {
+    nlohmann::json j = sim_->summary("ok");
+    j["energies"]["max_energy_balance_error_transient"] = sim_->max_balance_error();
+    return j;
+  }
+
   // After finalize: the other programs need not wait for the pictures.
-  if (part.rank() == 0) common::render_plots(out_dir);
-  return 0;
+  void after_finalize(double, double) override { common::render_plots(sim_->out_dir()); }
+
+ private:
+  std::optional<Simulation<D>> sim_;
+  double damping_;
+  bool root_;
+  std::vector<double> forces_;
+};
+
+/// The structure section of a coupled case, and the relaxation damping of the FE model.
+CaseSpec load_coupled(const std::string& case_file, double& damping) {
+  CaseSpec spec = load_structure_case(case_file);
+  damping = spec.relaxation.enabled ? spec.relaxation.damping : 10.0;
+  return spec;
 }
 
 }  // namespace
 
 int run_coupled(int argc, char** argv) {
-  CLI::App app{"wavestrike-fe (coupled back end)"};
-  std::string case_file, out_dir;
-  int threads = 0;
-  std::string restart;
-  app.add_option("case", case_file)->required();
-  app.add_option("--restart", restart);
-  app.add_option("--out", out_dir)->required();
-  app.add_option("--threads", threads);
-  app.allow_extras();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
   common::setup_logging("wavestrike-fe");
-  Participant part(coupling::Role::fe, case_file, argc, argv);
-  CaseSpec spec;
-  double thickness = 0, damping = 10.0;
-  try {
-    spec = load_structure_case(case_file);
-    const auto root = common::CaseNode::load_file(case_file);
-    const auto contact = root.map("contact");
-    const auto num = root.map("numerics");
-    thickness = contact.has("dp_avg") ? contact.real("dp_avg", common::Bounds::positive())
-                                      : num.real("particle_spacing", common::Bounds::positive());
-    if (spec.relaxation.enabled) damping = spec.relaxation.damping;
-  } catch (const std::exception& e) {
-    part.abort(e.what());
-  }
-  return spec.dimension == 2 ? run_windows<2>(part, spec, thickness, out_dir, damping, restart)
-                             : run_windows<3>(part, spec, thickness, out_dir, damping, restart);
+  structure::BackendProgram program;
+  program.name = "wavestrike-fe";
+  program.check = [](const std::string& case_file) {
+    double damping = 0;
+    const CaseSpec spec = load_coupled(case_file, damping);
+    return fmt::format("structure '{}' ({}D): {} parts, {} probes, {} metrics", spec.name, spec.dimension,
+                       spec.parts.size(), spec.probes.size(), spec.metrics.size());
+  };
+  program.make = [](const structure::RunContext& ctx) -> std::unique_ptr<structure::Backend> {
+    double damping = 0;
+    const CaseSpec spec = load_coupled(ctx.case_file, damping);
+    if (spec.dimension == 2) return std::make_unique<FeBackend<2>>(spec, ctx.out_dir, damping, ctx.rank == 0);
+    return std::make_unique<FeBackend<3>>(spec, ctx.out_dir, damping, ctx.rank == 0);
+  };
+  return structure::run_backend(argc, argv, program);
 }
 
 }  // namespace wavestrike::fe

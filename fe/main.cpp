@@ -22,16 +22,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc && !case_arg; ++i)
     if (argv[i][0] != '-') case_arg = argv[i];
   if (case_arg && has_flag(argc, argv, "--check") && wavestrike::fe::is_coupled_case(case_arg)) {
-    // The launcher's preflight: validate the structure section of a coupled case, without MPI.
-    try {
-      const auto spec = wavestrike::fe::load_structure_case(case_arg);
-      std::printf("structure '%s' (%dD): %zu parts, %zu probes, %zu metrics\ncheck: ok\n", spec.name.c_str(),
-                  spec.dimension, spec.parts.size(), spec.probes.size(), spec.metrics.size());
-      return 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "[wavestrike-fe] error: %s\n", e.what());
-      return wavestrike::common::kExitBadInput;
-    }
+    // The launcher's preflight: validate the structure section of a coupled case, without MPI (the
+    // structure back-end runner's --check).
+    return wavestrike::fe::run_coupled(argc, argv);
   }
   if (argc > 1 && wavestrike::fe::is_coupled_case(argv[1])) {
     if (std::getenv("OMPI_COMM_WORLD_SIZE") == nullptr) {

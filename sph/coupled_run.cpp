@@ -59,7 +59,10 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   InterfaceNodes<D> nodes;
   nodes.x.assign(nn, Vec<D>::Zero());
   nodes.v.assign(nn, Vec<D>::Zero());
-  nodes.volume = setup.node_volumes;
+  // The contact volume V_j of each node: its tributary area times the contact layer thickness dp_avg
+  // (the fluid's length, so the SPH, not the back end, makes it).
+  nodes.volume.resize(nn);
+  for (std::size_t i = 0; i < nn; ++i) nodes.volume[i] = setup.node_areas[i] * c.contact.dp_avg;
   if (root) {
     solver->set_interface_nodes(&nodes);
     if (c.contact.stiffness_from_gap())

@@ -34,7 +34,7 @@ structure:
     spacing: [0.0, 0.0025]
     velocity: [-0.3, 0.0]
     ramp: 0.1                # smooth start over 0.1 s (an impulsive one is a water hammer, rho c0 v)
-    volume: 1.25e-5          # node spacing x dp_avg (m^2 per metre of width)
+    area: 0.0025             # node spacing (m^2 per metre of width); the SPH makes the volume area x dp_avg
     dt: 1.0e-4
 coupling:
   n_sub: auto

@@ -187,15 +187,15 @@ void Run::handshake() {
   if (fe.dim != 2 && fe.dim != 3) reject(fmt::format("fe declared dimension {} (2 or 3)", fe.dim));
   if (fe.node_ids.empty()) reject("fe declared no interface nodes");
   if (fe.positions.size() != fe.node_ids.size() * static_cast<std::size_t>(fe.dim) ||
-      fe.volumes.size() != fe.node_ids.size())
-    reject(fmt::format("fe declared {} interface nodes with {} position values and {} volumes", fe.node_ids.size(),
-                       fe.positions.size(), fe.volumes.size()));
+      fe.areas.size() != fe.node_ids.size())
+    reject(fmt::format("fe declared {} interface nodes with {} position values and {} areas", fe.node_ids.size(),
+                       fe.positions.size(), fe.areas.size()));
   std::set<std::int64_t> ids(fe.node_ids.begin(), fe.node_ids.end());
   if (ids.size() != fe.node_ids.size()) reject("fe declared an interface node id twice");
 
   setup_.dim = fe.dim;
   setup_.node_ids = fe.node_ids;
-  setup_.node_volumes = fe.volumes;
+  setup_.node_areas = fe.areas;
   setup_.initial_positions = fe.positions;
   setup_.window_timeout_s = case_.window_timeout_s;
   setup_.relaxation_ticks = case_.relaxation_ticks;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -169,10 +170,9 @@ std::int64_t resume_point(const std::string& dir) {
   for (const auto& f : {sph, fe})
     if (!std::filesystem::exists(f))
       throw std::invalid_argument("--resume " + dir + ": no " + f + " (the folder of a coupled job that wrote a restart)");
-  common::RestartData s, f;
+  common::RestartData s;
   try {
     s = common::RestartData::read(sph);
-    f = common::RestartData::read(fe);
   } catch (const std::exception& e) {
     throw std::invalid_argument(std::string("--resume ") + dir + ": " + e.what());
   }
@@ -181,14 +181,27 @@ std::int64_t resume_point(const std::string& dir) {
                                             "to start the transient from the relaxed state)",
                                             dir, sph, s.text("phase"), dir));
   const std::int64_t sph_ticks = s.integer_scalar("ticks");
-  const auto& clock = f.integer_array("clock");
-  if (clock.size() < 4 || clock[3] != 0)
-    throw std::invalid_argument(fmt::format("--resume {}: {} holds a relaxation state, not a transient one", dir, fe));
-  if (clock[0] != sph_ticks)
+  // The structure's time: the stamp the back-end runner writes beside every restart file (FILE.json,
+  // adapters/structure/backend.hpp: RestartStamp), whatever the back end's own format.
+  const std::string stamp = fe + ".json";
+  std::int64_t fe_ticks = 0;
+  try {
+    std::ifstream in(stamp);
+    if (!in) throw std::runtime_error("cannot open it");
+    const auto j = nlohmann::json::parse(in);
+    if (j.at("phase").get<std::string>() != "transient")
+      throw std::invalid_argument(fmt::format("--resume {}: {} holds a relaxation state, not a transient one", dir, fe));
+    fe_ticks = j.at("ticks").get<std::int64_t>();
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(fmt::format("--resume {}: {}: {} (the time stamp of {})", dir, stamp, e.what(), fe));
+  }
+  if (fe_ticks != sph_ticks)
     throw std::invalid_argument(fmt::format("--resume {}: the restart files are of different times ({} at t = {:.12g} s, "
                                             "{} at t = {:.12g} s): the job stopped between two writes",
                                             dir, sph, common::SimClock::seconds(sph_ticks), fe,
-                                            common::SimClock::seconds(clock[0])));
+                                            common::SimClock::seconds(fe_ticks)));
   return sph_ticks;
 }
 

@@ -276,29 +276,29 @@ double Participant::wait_seconds() const { return impl_->wait_s_; }
 double Participant::compute_seconds() const { return impl_->compute_s_; }
 
 void Participant::set_interface_nodes(std::vector<std::int64_t> ids, std::vector<double> positions,
-                                      std::vector<double> volumes, int dim) {
+                                      std::vector<double> areas, int dim) {
   Impl& m = *impl_;
   if (m.comms_.role != Role::fe) m.fail("set_interface_nodes() is for the FE side (SPH receives the nodes)");
   if (m.initialized_) m.fail("set_interface_nodes() after initialize()");
   if (!m.is_leader()) return;
   if (dim != 2 && dim != 3) m.fail(fmt::format("interface dimension {} (expected 2 or 3)", dim));
   if (ids.empty()) m.fail("no interface nodes: a coupled case needs at least one node in contact with the fluid");
-  if (positions.size() != ids.size() * static_cast<std::size_t>(dim) || volumes.size() != ids.size())
-    m.fail(fmt::format("interface nodes: {} ids, {} position values, {} volumes (expected {} and {})", ids.size(),
-                       positions.size(), volumes.size(), ids.size() * static_cast<std::size_t>(dim), ids.size()));
+  if (positions.size() != ids.size() * static_cast<std::size_t>(dim) || areas.size() != ids.size())
+    m.fail(fmt::format("interface nodes: {} ids, {} position values, {} areas (expected {} and {})", ids.size(),
+                       positions.size(), areas.size(), ids.size() * static_cast<std::size_t>(dim), ids.size()));
   std::set<std::int64_t> seen;
   for (std::int64_t id : ids)
     if (!seen.insert(id).second) m.fail(fmt::format("interface node id {} appears twice", id));
-  for (std::size_t i = 0; i < volumes.size(); ++i)
-    if (!(std::isfinite(volumes[i]) && volumes[i] > 0.0))
-      m.fail(fmt::format("interface node {} has volume {} (must be > 0)", ids[i], volumes[i]));
+  for (std::size_t i = 0; i < areas.size(); ++i)
+    if (!(std::isfinite(areas[i]) && areas[i] > 0.0))
+      m.fail(fmt::format("interface node {} has tributary area {} (must be > 0)", ids[i], areas[i]));
   m.setup_.dim = dim;
   m.setup_.node_ids = ids;
   m.check_finite(positions, "the initial position");
   m.hello_.dim = dim;
   m.hello_.node_ids = std::move(ids);
   m.hello_.positions = std::move(positions);
-  m.hello_.volumes = std::move(volumes);
+  m.hello_.areas = std::move(areas);
   m.have_nodes_ = true;
 }
 

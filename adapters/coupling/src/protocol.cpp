@@ -115,7 +115,7 @@ Bytes encode(const Hello& m) {
   w.put<std::int32_t>(m.dim);
   w.put_array(m.node_ids);
   w.put_array(m.positions);
-  w.put_array(m.volumes);
+  w.put_array(m.areas);
   return w.take();
 }
 
@@ -130,7 +130,7 @@ Hello decode_hello(std::span<const std::byte> bytes) {
   m.dim = r.get<std::int32_t>("dim");
   m.node_ids = r.get_array<std::int64_t>("node_ids");
   m.positions = r.get_array<double>("positions");
-  m.volumes = r.get_array<double>("volumes");
+  m.areas = r.get_array<double>("areas");
   r.finish();
   return m;
 }
@@ -143,7 +143,7 @@ Bytes encode(const Welcome& m) {
   const CouplingSetup& s = m.setup;
   w.put<std::int32_t>(s.dim);
   w.put_array(s.node_ids);
-  w.put_array(s.node_volumes);
+  w.put_array(s.node_areas);
   w.put_array(s.initial_positions);
   w.put<double>(s.window_timeout_s);
   w.put<std::int64_t>(s.relaxation_ticks);
@@ -161,7 +161,7 @@ Welcome decode_welcome(std::span<const std::byte> bytes) {
   CouplingSetup& s = m.setup;
   s.dim = r.get<std::int32_t>("dim");
   s.node_ids = r.get_array<std::int64_t>("node_ids");
-  s.node_volumes = r.get_array<double>("node_volumes");
+  s.node_areas = r.get_array<double>("node_areas");
   s.initial_positions = r.get_array<double>("initial_positions");
   s.window_timeout_s = r.get<double>("window_timeout_s");
   s.relaxation_ticks = r.get<std::int64_t>("relaxation_ticks");

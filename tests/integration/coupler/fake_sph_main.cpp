@@ -10,6 +10,8 @@
 //     dt: 1.0e-4           # s
 //     dt_variation: 0.0    # relative: dt (1 + a sin(1.3 window))
 //     stiffness: 1.0e6     # k, N/m^4 (force per volume per depth)
+//     dp: 1.0              # contact layer thickness, m: a node's volume is its tributary area x dp (the real
+//                          # SPH takes contact.dp_avg)
 //     surface: 0.95        # s, m (up axis: y in 2D, z in 3D)
 //     busy_s: 0.0          # wall seconds of busy computing per window (a stand-in for the SPH step)
 //     linger_s: 0.0        # seconds of sleep after the run, before finalize() (writing final output)
@@ -37,11 +39,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   coupling::Participant p(coupling::Role::sph, case_file, argc, argv);
-  double dt = 0, dt_variation = 0, stiffness = 0, surface = 0, busy_s = 0, linger_s = 0;
+  double dt = 0, dt_variation = 0, stiffness = 0, surface = 0, busy_s = 0, linger_s = 0, dp = 1.0;
   fake::Fault fault;
   try {
     const auto s = common::CaseNode::load_file(case_file).map("fake_sph");
-    s.allow_keys({"dt", "dt_variation", "stiffness", "surface", "busy_s", "linger_s", "fault"});
+    s.allow_keys({"dt", "dt_variation", "stiffness", "surface", "dp", "busy_s", "linger_s", "fault"});
+    dp = s.real_or("dp", 1.0, common::Bounds::positive());
     linger_s = s.real_or("linger_s", 0.0, common::Bounds::closed(0.0, 10.0));
     busy_s = s.real_or("busy_s", 0.0, common::Bounds::closed(0.0, 10.0));
     dt = s.real("dt", common::Bounds::positive());
@@ -55,7 +58,8 @@ int main(int argc, char** argv) {
   }
   p.initialize();
   const int dim = p.setup().dim;
-  const auto& volumes = p.setup().node_volumes;
+  std::vector<double> volumes;
+  for (double a : p.setup().node_areas) volumes.push_back(a * dp);
   const double share = 1.0 / p.size();
 
   double work_previous = NAN, max_force = 0.0;

@@ -20,7 +20,7 @@ std::string fake_case(const std::string& extra_fe = "", const std::string& extra
   return "time: {end: " + std::to_string(t_end) +
          "}\n"
          "structure:\n  backend: fake\n  fake: {dim: 2, nodes: 4, origin: [0.0, 1.0], spacing: [0.1, 0.0], "
-         "velocity: [0.0, -10.0], volume: 1.0e-4, dt: 1.5e-5, dt_variation: 0.5" +
+         "velocity: [0.0, -10.0], area: 1.0e-4, dt: 1.5e-5, dt_variation: 0.5" +
          extra_fe +
          "}\n"
          "fake_sph: {dt: 1.0e-4, dt_variation: 0.3, stiffness: 1.0e6, surface: 0.95" +

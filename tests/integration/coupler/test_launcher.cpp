@@ -10,7 +10,7 @@ namespace {
 std::string launcher_case(const std::string& fault = "") {
   return "time: {end: 0.005}\n"
          "structure:\n  backend: fake\n  fake: {dim: 3, nodes: 6, origin: [0.0, 0.0, 1.0], spacing: [0.1, 0.0, 0.0], "
-         "velocity: [0.0, 0.0, -10.0], volume: 1.0e-4, dt: 2.0e-5" +
+         "velocity: [0.0, 0.0, -10.0], area: 1.0e-4, dt: 2.0e-5" +
          fault +
          "}\n"
          "fake_sph: {dt: 1.0e-4, stiffness: 1.0e6, surface: 0.98}\n"

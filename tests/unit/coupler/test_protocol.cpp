@@ -35,7 +35,7 @@ TEST(Protocol, HelloRoundTrip) {
   h.dim = 3;
   h.node_ids = {7, 9, 11};
   h.positions = {0, 1, 2, 3, 4, 5, 6, 7, 8};
-  h.volumes = {0.1, 0.2, 0.3};
+  h.areas = {0.1, 0.2, 0.3};
   const Hello d = decode_hello(encode(h));
   EXPECT_EQ(d.role, Role::fe);
   EXPECT_EQ(d.protocol_version, kProtocolVersion);
@@ -45,7 +45,7 @@ TEST(Protocol, HelloRoundTrip) {
   EXPECT_EQ(d.dim, 3);
   EXPECT_EQ(d.node_ids, h.node_ids);
   EXPECT_EQ(d.positions, h.positions);
-  EXPECT_EQ(d.volumes, h.volumes);
+  EXPECT_EQ(d.areas, h.areas);
 }
 
 TEST(Protocol, WelcomeRoundTrip) {
@@ -54,7 +54,7 @@ TEST(Protocol, WelcomeRoundTrip) {
   w.error = "case-file mismatch";
   w.setup.dim = 2;
   w.setup.node_ids = {1, 2};
-  w.setup.node_volumes = {1e-4, 2e-4};
+  w.setup.node_areas = {1e-4, 2e-4};
   w.setup.initial_positions = {0, 1, 2, 3};
   w.setup.window_timeout_s = 12.5;
   w.setup.relaxation_ticks = 500000000000;
@@ -66,7 +66,7 @@ TEST(Protocol, WelcomeRoundTrip) {
   EXPECT_EQ(d.error, w.error);
   EXPECT_EQ(d.setup.dim, 2);
   EXPECT_EQ(d.setup.node_ids, w.setup.node_ids);
-  EXPECT_EQ(d.setup.node_volumes, w.setup.node_volumes);
+  EXPECT_EQ(d.setup.node_areas, w.setup.node_areas);
   EXPECT_EQ(d.setup.initial_positions, w.setup.initial_positions);
   EXPECT_EQ(d.setup.window_timeout_s, 12.5);
   EXPECT_EQ(d.setup.relaxation_ticks, w.setup.relaxation_ticks);

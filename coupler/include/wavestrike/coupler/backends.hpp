@@ -1,7 +1,8 @@
 #pragma once
 // The structure back ends a case may name (`structure.backend`), and the program that runs each.
-// This table is the one place to change: a new back end is one adapter program (see adapters/) plus
-// one line here.
+// A back end is one program built on the structure back-end runner (adapters/structure/backend.hpp or
+// backend.h, adapters/structure/README.md); this table names it for the launcher (one line each).
+// Every program of the runner answers --check.
 
 #include <string>
 
@@ -16,7 +17,8 @@ struct Backend {
 
 inline constexpr Backend kBackends[] = {
     {"fe", "wavestrike-fe", "wavestrike's explicit FE program", true},
-    {"fake", "wavestrike-fake-fe", "prescribed node motion, for tests of the coupling", false},
+    {"fake", "wavestrike-fake-fe", "prescribed node motion or free point masses, for tests of the coupling", true},
+    {"c_example", "wavestrike-c-example", "free point masses: the C interface's example back end", true},
 };
 
 /// The back end called `name`, or nullptr.

@@ -31,7 +31,7 @@ ContactSettings parse_contact(const common::CaseNode& root, Real dp);
 
 /// The stiffness K at which the contact force on a fluid particle (volume dp^D) a distance gap*dp from a
 /// flat wall of interface nodes equals the pressure force p dp^(D-1) that the fluid behind it exerts.
-/// The FE side gives each node the volume (tributary area) x dp_avg, so the nodes of a wall carry
+/// Each node gets the volume (its tributary area, from the FE) x dp_avg (sph/coupled_run.cpp), so the nodes of a wall carry
 /// dp_avg of volume per unit area and the sum over nodes becomes an integral over the wall:
 ///   F(d) = dp^D dp_avg K n / W(dp_avg)^n  INT W(r)^(n-1) |dW/dr| (d/r) dA,  r^2 = d^2 + rho^2.
 /// Why: the potential is soft, so a particle settles where contact and pressure balance. With K from

@@ -13,5 +13,5 @@ geometry:
 contact: {exponent: 12, dp_avg: 0.005, gap: 0.75, design_pressure: 736}
 structure:
   backend: fake
-  fake: {dim: 2, nodes: 100, origin: [0.3025, -0.05], spacing: [0.0, 0.0025], velocity: [-0.3, 0.0], ramp: 0.03, volume: 1.25e-5, dt: 1.0e-4}
+  fake: {dim: 2, nodes: 100, origin: [0.3025, -0.05], spacing: [0.0, 0.0025], velocity: [-0.3, 0.0], ramp: 0.03, area: 0.0025, dt: 1.0e-4}
 coupling: {n_sub: auto, window_timeout_s: 60}

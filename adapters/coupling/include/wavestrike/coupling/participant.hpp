@@ -19,7 +19,7 @@
 // Call order, FE side (the structure back end):
 //
 //   Participant p(Role::fe, case_file, argc, argv);
-//   p.set_interface_nodes(ids, positions, volumes, dim);
+//   p.set_interface_nodes(ids, positions, areas, dim);
 //   p.initialize();
 //   while (auto w = p.exchange_structure(positions, velocities, dt_fe)) {   // state at t; nullopt: over
 //     const auto& f = p.forces();            // hold constant over the sub-steps
@@ -71,15 +71,17 @@ class Participant {
   int size() const;  ///< ranks of this program
 
   /// FE only, before initialize(): the interface nodes. ids unique; positions node_count*dim (m);
-  /// volumes per node (m^3, 2D m^2) > 0; dim 2 or 3. Only rank 0's arguments are used.
+  /// tributary areas per node (m^2; 2D: m^2 per metre of width) > 0 (the SPH makes the contact volumes
+  /// from them); dim 2 or 3. Only rank 0's arguments are used. A back end normally calls this through
+  /// the structure runner (wavestrike/structure/runner.hpp), not itself.
   void set_interface_nodes(std::vector<std::int64_t> ids, std::vector<double> positions,
-                           std::vector<double> volumes, int dim);
+                           std::vector<double> areas, int dim);
 
   /// Handshake with the coupler: role, protocol version, case-file hash (a different case file than
   /// the coupler's stops the job naming both hashes), FE's interface nodes. Collective in the group.
   void initialize();
 
-  /// After initialize(): dimension, interface node ids/volumes/initial positions, phases, timeout.
+  /// After initialize(): dimension, interface node ids/areas/initial positions, phases, timeout.
   const CouplingSetup& setup() const;
   std::size_t node_count() const;
 

@@ -19,7 +19,7 @@
 namespace wavestrike::coupling {
 
 inline constexpr std::uint32_t kProtocolMagic = 0x50435357;  // "WSCP" little-endian
-inline constexpr std::uint16_t kProtocolVersion = 2;  // 2: Welcome carries the transient start
+inline constexpr std::uint16_t kProtocolVersion = 3;  // 2: Welcome carries the transient start; 3: areas, not volumes
 
 /// A malformed, unexpected or out-of-step message. what() says who sent what, and in which window.
 class ProtocolError : public std::runtime_error {
@@ -68,7 +68,7 @@ struct Hello {
   std::int32_t dim = 0;                 ///< FE: 2 or 3; SPH: 0 (takes the FE's)
   std::vector<std::int64_t> node_ids;   ///< FE only
   std::vector<double> positions;        ///< FE only, initial, node_count * dim
-  std::vector<double> volumes;          ///< FE only, per node
+  std::vector<double> areas;            ///< FE only, tributary area per node, m^2 (2D: m^2 per metre)
 };
 
 struct Welcome {

@@ -66,7 +66,9 @@ struct InterfaceState {
 struct CouplingSetup {
   int dim = 3;
   std::vector<std::int64_t> node_ids;        ///< interface node ids (the FE's numbering)
-  std::vector<double> node_volumes;          ///< per node, m^3 (2D: m^2), the volume the contact kernel weights
+  /// Tributary area per node, m^2 (2D: m^2 per metre of width). The SPH turns it into the volume its
+  /// contact kernel weights (area x contact.dp_avg): the layer thickness is the fluid's, not the structure's.
+  std::vector<double> node_areas;
   std::vector<double> initial_positions;     ///< node_count * dim, m
   double window_timeout_s = 60.0;            ///< every wait of the job gives up after this long
   std::int64_t relaxation_ticks = 0;         ///< length of the relaxation phase; 0 = no relaxation
