@@ -186,6 +186,7 @@ class FakeBackend final : public structure::Backend {
         x_[i] = x_new;
       }
     }
+    if (f_.fault.mode == "clock_skew" && w.index == f_.fault.window) ++ticks_;  // tests: a drifting clock
     next_window_ = w.index + 1;
     outputs_ += w.write_output;
     restarts_ += w.write_restart;

@@ -19,7 +19,8 @@ struct Fault {
   int rank = 0;           ///< which rank of the program misbehaves
   /// abort: Participant::abort; throw: an uncaught exception; exit: _Exit(1) without MPI_Finalize;
   /// kill: SIGKILL; hang: stop answering; stale_window: send the previous window's index;
-  /// nan: a NaN in the data sent.
+  /// nan: a NaN in the data sent; clock_skew (a structure back end): its clock ends the window one tick
+  /// late, which the back-end runner must refuse.
   std::string mode = "none";
 
   static Fault from(const common::CaseNode& section) {
@@ -29,7 +30,7 @@ struct Fault {
     n->allow_keys({"window", "rank", "mode"});
     f.window = n->integer("window", common::Bounds::non_negative());
     f.rank = static_cast<int>(n->integer_or("rank", 0, common::Bounds::non_negative()));
-    f.mode = n->choice("mode", {"abort", "throw", "exit", "kill", "hang", "stale_window", "nan"});
+    f.mode = n->choice("mode", {"abort", "throw", "exit", "kill", "hang", "stale_window", "nan", "clock_skew"});
     return f;
   }
 
@@ -37,6 +38,7 @@ struct Fault {
 
   /// Acts out the fault; returns true when the caller must corrupt its data with a NaN.
   bool trigger(coupling::Participant& p, const char* who) const {
+    if (mode == "clock_skew") return false;  // acted out by the back end itself, in its window
     const std::string what = std::string("fault injected by the test case (") + who + ", mode " + mode + ")";
     if (mode == "abort") p.abort(what);
     if (mode == "throw") throw std::runtime_error(what);

@@ -86,9 +86,9 @@ int run_job(coupling::Participant& part, Backend& b, const RunContext& ctx) {
       clock = b.time_ticks();
     });
     if (clock != w->t_ticks + w->dt_ticks)
-      part.abort(fmt::format("the back end's clock reads t = {:.12g} s after the window's sub-steps, not its end "
-                             "t + dt = {:.12g} s ({} ticks off)",
-                             common::SimClock::seconds(clock), w->t_end(), clock - (w->t_ticks + w->dt_ticks)));
+      part.abort(fmt::format("window {}: the back end's clock reads t = {:.12g} s after the window's sub-steps, not "
+                             "its end t + dt = {:.12g} s ({} ticks off)",
+                             w->index, common::SimClock::seconds(clock), w->t_end(), clock - (w->t_ticks + w->dt_ticks)));
     ++windows;
     sub_steps += w->n_sub;
     const bool transient = phase == Phase::transient;

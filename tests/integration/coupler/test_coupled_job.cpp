@@ -180,6 +180,17 @@ TEST(CoupledJob, NaNForceStopsTheJobNamingTheNode) {
   expect_contains(r, "sph rank 1, window 6: the contact force of interface node 100 (index 0, component 0) is nan");
 }
 
+// The structure back-end runner checks each window that the back end's clock ends on the window's end.
+TEST(CoupledJob, BackEndClockOffTheWindowEndStopsTheJob) {
+  const std::string dir = test_dir("clock_skew");
+  const std::string c = write_file(dir + "/case.yaml", fake_case(", fault: {window: 3, mode: clock_skew}"));
+  const JobResult r = run_fake_job(dir, c);
+  expect_fails_fast(r);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  expect_contains(r, "window 3: the back end's clock reads t = ");
+  expect_contains(r, "(1 ticks off)");
+}
+
 TEST(CoupledJob, ParticipantThatExitsEndsTheJob) {
   const std::string dir = test_dir("exit");
   const std::string c = write_file(dir + "/case.yaml", fake_case(", fault: {window: 5, mode: exit}"));
