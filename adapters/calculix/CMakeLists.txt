@@ -11,4 +11,22 @@ if(NOT EXISTS "${WAVESTRIKE_CCX_SOURCE_DIR}/ccx_2.20/src/nonlingeo.c")
   return()
 endif()
 message(STATUS "wavestrike: CalculiX 2.20 source found at ${WAVESTRIKE_CCX_SOURCE_DIR}; the wavestrike-ccx back end "
-               "is not built yet (its coupling patch is not written: adapters/calculix/README.md)")
+               "is not built yet (its coupling patch is not written: adapters/calculix/README.md); "
+               "`cmake --build build --target calculix-ccx-upstream` builds the unpatched solver")
+
+# The unpatched solver from that source, with Debian's Makefile and flags (debian/rules), in the build
+# folder: the recipe the patched wavestrike-ccx build will use. Not part of `all` (1143 Fortran and C
+# files: about 25 min on 2 shared cores).
+find_program(WAVESTRIKE_GFORTRAN gfortran)
+if(WAVESTRIKE_GFORTRAN)
+  set(ccx_build ${CMAKE_CURRENT_BINARY_DIR}/ccx_2.20)
+  add_custom_command(
+    OUTPUT ${ccx_build}/src/ccx_2.20
+    COMMAND ${CMAKE_COMMAND} -E copy_directory ${WAVESTRIKE_CCX_SOURCE_DIR}/ccx_2.20 ${ccx_build}
+    COMMAND make -C ${ccx_build}/src ccx_2.20
+            "CFLAGS=-O2 -Wall -I/usr/include/spooles -DARCH=\"Linux\" -DSPOOLES -DARPACK -DMATRIXSTORAGE -DUSE_MT=1"
+            "FFLAGS=-O2 -fallow-argument-mismatch" FC=${WAVESTRIKE_GFORTRAN}
+    COMMENT "Building CalculiX ccx 2.20 from ${WAVESTRIKE_CCX_SOURCE_DIR} (unpatched)"
+    VERBATIM)
+  add_custom_target(calculix-ccx-upstream DEPENDS ${ccx_build}/src/ccx_2.20)
+endif()
