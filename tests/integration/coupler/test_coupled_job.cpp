@@ -20,7 +20,7 @@ std::string fake_case(const std::string& extra_fe = "", const std::string& extra
   return "time: {end: " + std::to_string(t_end) +
          "}\n"
          "structure:\n  backend: fake\n  fake: {dim: 2, nodes: 4, origin: [0.0, 1.0], spacing: [0.1, 0.0], "
-         "velocity: [0.0, -10.0], volume: 1.0e-4, dt: 1.5e-5, dt_variation: 0.5" +
+         "velocity: [0.0, -10.0], area: 1.0e-4, dt: 1.5e-5, dt_variation: 0.5" +
          extra_fe +
          "}\n"
          "fake_sph: {dt: 1.0e-4, dt_variation: 0.3, stiffness: 1.0e6, surface: 0.95" +
@@ -178,6 +178,17 @@ TEST(CoupledJob, NaNForceStopsTheJobNamingTheNode) {
   const JobResult r = run_fake_job(dir, c, 2);
   expect_fails_fast(r);
   expect_contains(r, "sph rank 1, window 6: the contact force of interface node 100 (index 0, component 0) is nan");
+}
+
+// The structure back-end runner checks each window that the back end's clock ends on the window's end.
+TEST(CoupledJob, BackEndClockOffTheWindowEndStopsTheJob) {
+  const std::string dir = test_dir("clock_skew");
+  const std::string c = write_file(dir + "/case.yaml", fake_case(", fault: {window: 3, mode: clock_skew}"));
+  const JobResult r = run_fake_job(dir, c);
+  expect_fails_fast(r);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  expect_contains(r, "window 3: the back end's clock reads t = ");
+  expect_contains(r, "(1 ticks off)");
 }
 
 TEST(CoupledJob, ParticipantThatExitsEndsTheJob) {
