@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -62,7 +63,14 @@ int run_windows(Participant& part, const CaseSpec& spec, double contact_thicknes
   s.positions(pos);
   for (double a : s.interface_area()) volumes.push_back(a * contact_thickness);
   if (ids.empty()) part.abort(spec.file + ": the structure has no interface nodes (a rigid body or a contact: true part)");
+  // The facets as indices into the interface nodes (the SPH counts particles crossing them). A node can
+  // appear twice in interface_nodes() only if two parts share it; the first entry is used.
+  std::map<int, std::int32_t> index_of;
+  for (std::size_t k = 0; k < ids_int.size(); ++k) index_of.emplace(ids_int[k], static_cast<std::int32_t>(k));
+  std::vector<std::int32_t> facets;
+  for (int n : s.interface_facets()) facets.push_back(index_of.at(n));
   part.set_interface_nodes(ids, pos, volumes, D);
+  part.set_interface_facets(std::move(facets));
   part.initialize();
 
   sim->open_history();

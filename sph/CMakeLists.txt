@@ -4,6 +4,7 @@ add_library(wavestrike_sph
   src/case_config.cpp
   src/cell_list.cpp
   src/contact.cpp
+  src/crossing.cpp
   src/geometry.cpp
   src/particle_frame.cpp
   src/probes.cpp

@@ -17,6 +17,7 @@
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/coupling/participant.hpp"
+#include "wavestrike/sph/crossing.hpp"
 #include "wavestrike/sph/particle_frame.hpp"
 #include "wavestrike/sph/probes.hpp"
 #include "wavestrike/sph/restart_io.hpp"
@@ -60,6 +61,42 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   nodes.x.assign(nn, Vec<D>::Zero());
   nodes.v.assign(nn, Vec<D>::Zero());
   nodes.volume = setup.node_volumes;
+  // Particles through the structure (crossing.hpp): each window is checked when the nodes of its end
+  // arrive, at the start of the next; the last one against the nodes of its start (none come after it).
+  CrossingMonitor<D> crossing;
+  try {
+    if (root) crossing = CrossingMonitor<D>(setup.facets);
+  } catch (const std::exception& e) {
+    part.abort(std::string("SPH set-up failed: ") + e.what());
+  }
+  if (root && !crossing.active())
+    spdlog::info("the structure sent no interface facets: particles through the structure are not counted");
+  double crossing_t0 = 0, crossing_dt = 0;
+  std::int64_t crossing_window = 0, crossing_windows_warned = 0;
+  auto check_crossings = [&](const std::vector<Vec<D>>& nodes_now) {
+    const std::size_t n = crossing.end_window(solver->particles(), nodes_now);
+    if (n == 0) return;
+    const auto& x = *crossing.last();
+    const std::int32_t* v = &crossing.facets()[static_cast<std::size_t>(x.facet) * CrossingMonitor<D>::kFacetVertices];
+    std::string node_ids;
+    for (int k = 0; k < CrossingMonitor<D>::kFacetVertices; ++k)
+      node_ids += fmt::format("{}{}", k ? ", " : "", setup.node_ids[v[k]]);
+    std::string where;
+    for (int d = 0; d < D; ++d) where += fmt::format("{}{:.6g}", d ? ", " : "", x.where[d]);
+    const std::string what = fmt::format(
+        "t = {:.6g} s (window {}): fluid particle {} crossed the structure at ({}) m through the facet of FE nodes {} "
+        "({} particle{} in this window, {} in the run)",
+        crossing_t0 + x.tau * crossing_dt, crossing_window, x.particle, where, node_ids, n, n > 1 ? "s" : "",
+        crossing.total());
+    if (c.checks.structure_crossing_fatal) {
+      sim->write_restart("failed");
+      const bool kept = std::filesystem::exists(opt.out_dir + "/restart.h5");
+      part.abort(what + "; checks.structure_crossing is 'fatal' (" + opt.out_dir + "/failed_state.h5: the state after it" +
+                 (kept ? "; " + opt.out_dir + "/restart.h5: the last good state written before it)" : "; no restart was written before it)"));
+    }
+    if (crossing_windows_warned++ < 5)
+      spdlog::warn("{}{}", what, crossing_windows_warned == 5 ? "; further crossings are counted without a message" : "");
+  };
   if (root) {
     solver->set_interface_nodes(&nodes);
     if (c.contact.stiffness_from_gap())
@@ -78,7 +115,8 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                        {"contact_work_fluid", D == 2 ? "J/m" : "J"},
                        {"fluid_momentum_x", D == 2 ? "kg/s" : "kg m/s"},
                        {"fluid_momentum_y", D == 2 ? "kg/s" : "kg m/s"},
-                       {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"}});
+                       {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"},
+                       {"particles_through_structure", "particles"}});
     sim->write_fields();
   }
 
@@ -105,7 +143,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   // 10-30 % above the force the FE received; the free-block test 1.6 % below): it is never reported.
   struct PendingRow {
     std::vector<double> shared;   // the Simulation's columns (kinetic energy: [1]), at the row's time
-    std::array<double, 8> extra;  // phase, contact force (filled in the next window), work, momentum
+    std::array<double, 9> extra;  // phase, contact force (filled in the next window), work, momentum, crossings
     bool ends_relaxation;  // the relaxation's last row: its force and energy are the relaxed state's
   };
   std::optional<PendingRow> pending_row;
@@ -115,7 +153,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   double relaxation_peak_ke = 0;
   std::optional<std::pair<double, Vec<D>>> relaxation_end;  // kinetic energy, contact force
   auto write_row = [&](const PendingRow& pending, const Vec<D>& total) {
-    std::array<double, 8> row = pending.extra;
+    std::array<double, 9> row = pending.extra;
     const double ke = pending.shared[1];
     if (row[0] == 0.0) relaxation_peak_ke = std::max(relaxation_peak_ke, ke);
     if (pending.ends_relaxation) {
@@ -135,6 +173,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     row[1] = total[0];
     row[2] = total[1];
     row[3] = D == 3 ? total[D - 1] : 0.0;
+    row[8] = static_cast<double>(crossing.total());  // through the row's window: checked before the row is written
     sim->write_history_row(pending.shared, std::vector<double>(row.begin(), row.end()));
   };
   while (auto st = part.receive_interface()) {
@@ -166,6 +205,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
           nodes.x[j][d] = st->positions[j * D + d];
           nodes.v[j][d] = st->velocities[j * D + d];
         }
+      if (crossing.window_open()) check_crossings(nodes.x);
       try {
         solver->update_contact();
       } catch (const SphFailure& f) {
@@ -190,6 +230,10 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     work_total += work_previous;
     // One window is one SPH step. The coupler owns the schedule: a probe samples at the first window end
     // at or after its due time (Simulation::step).
+    crossing_t0 = solver->clock().time();
+    crossing_dt = w.dt();
+    crossing_window = w.index;
+    crossing.begin_window(solver->particles(), nodes.x);
     try {
       sim->step(w.dt_ticks);
     } catch (const SphFailure& f) {
@@ -210,10 +254,12 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
       if (pp.is_fluid(i)) momentum += pp.mass[i] * pp.v[i];
     pending_row = PendingRow{sim->history_values(),
                              {phase == Phase::relaxation ? 0.0 : 1.0, 0.0, 0.0, 0.0, work_total, momentum[0],
-                              momentum[1], D == 3 ? momentum[D - 1] : 0.0},
+                              momentum[1], D == 3 ? momentum[D - 1] : 0.0, 0.0},
                              phase == Phase::relaxation && w.ends_phase};
   }
   bool render = false;
+  // The last window: no nodes come after the end; checked against the nodes of its start.
+  if (root && crossing.window_open()) check_crossings(nodes.x);
   // The last row: no nodes come after the end, so it takes the force of the last window's start.
   if (root && pending_row) write_row(*pending_row, sent_total);
   if (root) {
@@ -233,6 +279,22 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     s["compute_s"] = part.compute_seconds();
     s["contact_work_fluid"] = work_total;
     s["contact_stiffness"] = c.contact.stiffness;
+    if (crossing.active()) {
+      // Issue 12: no particle may pass through a structure (0 is the reference, exactly).
+      const auto n = crossing.total();
+      s["metrics"]["particles_through_structure"] = {
+          {"value", n}, {"reference", 0}, {"tolerance", 0}, {"pass", n == 0}, {"unit", "particles"},
+          {"note", "fluid particles whose path crossed an interface facet (continuous segment/triangle test per window)"}};
+      s["metrics_pass"] = s.value("metrics_pass", true) && n == 0;
+      nlohmann::json first = nullptr;
+      if (crossing.first()) {
+        const auto& f = *crossing.first();
+        first = {{"particle", f.particle}, {"facet", f.facet}, {"where", std::vector<double>(f.where.data(), f.where.data() + D)}};
+      }
+      s["structure_crossing"] = {{"facets", crossing.facet_count()},
+                                 {"mode", c.checks.structure_crossing_fatal ? "fatal" : "count"},
+                                 {"first", first}};
+    }
     if (relaxation_end) {
       nlohmann::json f = nlohmann::json::array();
       for (int d = 0; d < D; ++d) f.push_back(relaxation_end->second[d]);

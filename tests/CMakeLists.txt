@@ -6,7 +6,7 @@
 # Each component folder owns its CMakeLists.txt; a folder that does not exist yet is skipped.
 include(GoogleTest)
 foreach(kind unit regression validation integration)
-  foreach(component common sph fe coupler)
+  foreach(component common sph fe coupler scripts)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/${component}/CMakeLists.txt)
       add_subdirectory(${kind}/${component})
     endif()

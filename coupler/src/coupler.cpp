@@ -192,11 +192,19 @@ void Run::handshake() {
                        fe.positions.size(), fe.volumes.size()));
   std::set<std::int64_t> ids(fe.node_ids.begin(), fe.node_ids.end());
   if (ids.size() != fe.node_ids.size()) reject("fe declared an interface node id twice");
+  const std::size_t per_facet = fe.dim == 2 ? 2 : 4;
+  if (fe.facets.size() % per_facet != 0)
+    reject(fmt::format("fe declared {} facet indices, not a multiple of {}", fe.facets.size(), per_facet));
+  for (std::int32_t k : fe.facets)
+    if (k < 0 || static_cast<std::size_t>(k) >= fe.node_ids.size())
+      reject(fmt::format("fe declared a facet on node index {} ({} interface nodes)", k, fe.node_ids.size()));
+  if (!sph.facets.empty()) reject("sph sent interface facets in its Hello; the FE side defines them");
 
   setup_.dim = fe.dim;
   setup_.node_ids = fe.node_ids;
   setup_.node_volumes = fe.volumes;
   setup_.initial_positions = fe.positions;
+  setup_.facets = fe.facets;
   setup_.window_timeout_s = case_.window_timeout_s;
   setup_.relaxation_ticks = case_.relaxation_ticks;
   setup_.relaxation_constraints = case_.relaxation_constraints;

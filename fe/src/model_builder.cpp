@@ -414,6 +414,13 @@ Model<D> build_model(const CaseSpec& spec) {
         m.interface_area.push_back(area[i]);
       }
     }
+    // 2D outlines are closed loops of consecutive nodes (polygon edges, circle chords)
+    if constexpr (D == 2)
+      if (p.contact && b.nodes.size() >= 2)
+        for (std::size_t i = 0; i < b.nodes.size(); ++i) {
+          m.interface_facets.push_back(b.nodes[i]);
+          m.interface_facets.push_back(b.nodes[(i + 1) % b.nodes.size()]);
+        }
     b.v_cg = to_vec<D>(p.velocity);
     W w;
     if constexpr (D == 2)
@@ -489,11 +496,14 @@ Model<D> build_model(const CaseSpec& spec) {
         }
         for (int k = 0; k < 4; ++k) trib[corner[k]] += 0.25 * area0;
       }
-      if (p.contact)
+      if (p.contact) {
         for (std::size_t k = 0; k < ids.size(); ++k) {
           m.interface_nodes.push_back(ids[k]);
           m.interface_area.push_back(trib[k]);
         }
+        for (const auto& corner : quads)
+          for (int k = 0; k < 4; ++k) m.interface_facets.push_back(ids[corner[k]]);
+      }
     }
   }
 
@@ -623,6 +633,10 @@ Model<D> build_model(const CaseSpec& spec) {
         for (std::size_t k = 0; k < ids.size(); ++k) {
           m.interface_nodes.push_back(ids[k]);
           m.interface_area.push_back(trib[k]);
+        }
+        for (const auto& sg : segs) {
+          m.interface_facets.push_back(ids[sg[0]]);
+          m.interface_facets.push_back(ids[sg[1]]);
         }
       }
     }

@@ -429,9 +429,10 @@ SphCase parse_sph_case(const CaseNode& root) {
     c.relaxation.kinetic_energy_tolerance = r->real_or("kinetic_energy_tolerance", 1e-6, Bounds::positive());
   }
   if (auto ch = root.optional_map("checks")) {
-    ch->allow_keys({"density_band", "min_dt_ratio"});
+    ch->allow_keys({"density_band", "min_dt_ratio", "structure_crossing"});
     c.checks.density_band = ch->real_or("density_band", 0.15, {0.0, 1.0, true, true});
     c.checks.min_dt_ratio = ch->real_or("min_dt_ratio", 1e-3, {0.0, 1.0, true, true});
+    c.checks.structure_crossing_fatal = ch->choice_or("structure_crossing", "count", {"count", "fatal"}) == "fatal";
   }
   if (auto an = root.optional_map("analysis")) {
     an->allow_keys({"hydrostatic", "surge_front"});

@@ -302,6 +302,22 @@ void Participant::set_interface_nodes(std::vector<std::int64_t> ids, std::vector
   m.have_nodes_ = true;
 }
 
+void Participant::set_interface_facets(std::vector<std::int32_t> facets) {
+  Impl& m = *impl_;
+  if (m.comms_.role != Role::fe) m.fail("set_interface_facets() is for the FE side (SPH receives the facets)");
+  if (m.initialized_) m.fail("set_interface_facets() after initialize()");
+  if (!m.is_leader()) return;
+  if (!m.have_nodes_) m.fail("set_interface_facets() before set_interface_nodes()");
+  const std::size_t per = m.hello_.dim == 2 ? 2 : 4;
+  if (facets.size() % per != 0)
+    m.fail(fmt::format("interface facets: {} indices, not a multiple of {} ({}D)", facets.size(), per, m.hello_.dim));
+  for (std::size_t k = 0; k < facets.size(); ++k)
+    if (facets[k] < 0 || static_cast<std::size_t>(facets[k]) >= m.hello_.node_ids.size())
+      m.fail(fmt::format("interface facet {} names node index {} (there are {} interface nodes)", k / per, facets[k],
+                         m.hello_.node_ids.size()));
+  m.hello_.facets = std::move(facets);
+}
+
 void Participant::initialize() {
   Impl& m = *impl_;
   if (m.initialized_) m.fail("initialize() called twice");

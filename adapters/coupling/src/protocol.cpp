@@ -116,6 +116,7 @@ Bytes encode(const Hello& m) {
   w.put_array(m.node_ids);
   w.put_array(m.positions);
   w.put_array(m.volumes);
+  w.put_array(m.facets);
   return w.take();
 }
 
@@ -131,6 +132,7 @@ Hello decode_hello(std::span<const std::byte> bytes) {
   m.node_ids = r.get_array<std::int64_t>("node_ids");
   m.positions = r.get_array<double>("positions");
   m.volumes = r.get_array<double>("volumes");
+  m.facets = r.get_array<std::int32_t>("facets");
   r.finish();
   return m;
 }
@@ -145,6 +147,7 @@ Bytes encode(const Welcome& m) {
   w.put_array(s.node_ids);
   w.put_array(s.node_volumes);
   w.put_array(s.initial_positions);
+  w.put_array(s.facets);
   w.put<double>(s.window_timeout_s);
   w.put<std::int64_t>(s.relaxation_ticks);
   w.put_string(s.relaxation_constraints);
@@ -163,6 +166,7 @@ Welcome decode_welcome(std::span<const std::byte> bytes) {
   s.node_ids = r.get_array<std::int64_t>("node_ids");
   s.node_volumes = r.get_array<double>("node_volumes");
   s.initial_positions = r.get_array<double>("initial_positions");
+  s.facets = r.get_array<std::int32_t>("facets");
   s.window_timeout_s = r.get<double>("window_timeout_s");
   s.relaxation_ticks = r.get<std::int64_t>("relaxation_ticks");
   s.relaxation_constraints = r.get_string("relaxation_constraints");

@@ -28,6 +28,11 @@ gtest_discover_tests(coupler_integration_tests PROPERTIES LABELS integration TIM
 wavestrike_job_tests(coupler_real_sph_tests test_real_sph.cpp)
 gtest_discover_tests(coupler_real_sph_tests PROPERTIES LABELS integration TIMEOUT 180)
 
+# Issue 12: particles through a structure, the real SPH and FE (three jobs of 3-15 s on 2 cores).
+wavestrike_job_tests(coupler_crossing_tests test_structure_crossing.cpp)
+add_dependencies(coupler_crossing_tests wavestrike-fe)
+gtest_discover_tests(coupler_crossing_tests PROPERTIES LABELS integration TIMEOUT 180)
+
 # wavestrike sweep on a tiny fluid-only dam break (a 2 x 2 grid of ~1 s runs, resumed twice: ~15-30 s).
 wavestrike_job_tests(coupler_sweep_tests test_sweep.cpp)
 gtest_discover_tests(coupler_sweep_tests PROPERTIES LABELS integration TIMEOUT 240)

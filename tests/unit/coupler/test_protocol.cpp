@@ -36,6 +36,7 @@ TEST(Protocol, HelloRoundTrip) {
   h.node_ids = {7, 9, 11};
   h.positions = {0, 1, 2, 3, 4, 5, 6, 7, 8};
   h.volumes = {0.1, 0.2, 0.3};
+  h.facets = {0, 1, 2, 2};
   const Hello d = decode_hello(encode(h));
   EXPECT_EQ(d.role, Role::fe);
   EXPECT_EQ(d.protocol_version, kProtocolVersion);
@@ -46,6 +47,7 @@ TEST(Protocol, HelloRoundTrip) {
   EXPECT_EQ(d.node_ids, h.node_ids);
   EXPECT_EQ(d.positions, h.positions);
   EXPECT_EQ(d.volumes, h.volumes);
+  EXPECT_EQ(d.facets, h.facets);
 }
 
 TEST(Protocol, WelcomeRoundTrip) {
@@ -56,6 +58,7 @@ TEST(Protocol, WelcomeRoundTrip) {
   w.setup.node_ids = {1, 2};
   w.setup.node_volumes = {1e-4, 2e-4};
   w.setup.initial_positions = {0, 1, 2, 3};
+  w.setup.facets = {0, 1};
   w.setup.window_timeout_s = 12.5;
   w.setup.relaxation_ticks = 500000000000;
   w.setup.relaxation_constraints = "no_rotation";
@@ -68,6 +71,7 @@ TEST(Protocol, WelcomeRoundTrip) {
   EXPECT_EQ(d.setup.node_ids, w.setup.node_ids);
   EXPECT_EQ(d.setup.node_volumes, w.setup.node_volumes);
   EXPECT_EQ(d.setup.initial_positions, w.setup.initial_positions);
+  EXPECT_EQ(d.setup.facets, w.setup.facets);
   EXPECT_EQ(d.setup.window_timeout_s, 12.5);
   EXPECT_EQ(d.setup.relaxation_ticks, w.setup.relaxation_ticks);
   EXPECT_EQ(d.setup.relaxation_constraints, "no_rotation");

@@ -70,6 +70,10 @@ struct Model {
   // the contact interface: rigid-body surface nodes and nodes of contact: true parts (never cable nodes)
   std::vector<int> interface_nodes;
   std::vector<Real> interface_area;
+  /// The interface's surface as facets of model node ids: segments (2 per facet) in 2D -- beam elements of
+  /// contact parts and the closed outline of a rigid polygon or circle --, quads (4) in 3D -- the shell
+  /// elements of contact parts. 3D rigid bodies give none yet (their nodes only).
+  std::vector<int> interface_facets;
 
   // node -> element adjacency in fixed order, for the deterministic gather: entry = e * 16 + end * 4 + kind
   // (kind 0 truss, 1 beam, 2 shell)

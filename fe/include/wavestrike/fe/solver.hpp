@@ -75,6 +75,8 @@ class Solver {
   const std::vector<int>& interface_nodes() const { return model_.interface_nodes; }
   /// Tributary area of each interface node [m^2] (2D: length x out-of-plane width [m^2 per the width]).
   const std::vector<Real>& interface_area() const { return model_.interface_area; }
+  /// The interface's facets (Model::interface_facets), as model node ids.
+  const std::vector<int>& interface_facets() const { return model_.interface_facets; }
   /// Current positions x^n of the interface nodes, D per node.
   void positions(std::vector<Real>& out) const;
   /// Velocities of the interface nodes, D per node: the central-difference velocity v^{n-1/2} of the last

@@ -91,6 +91,9 @@ struct RelaxationSettings {
 struct FailureChecks {
   Real density_band = 0.15;   ///< |rho/rho0 - 1| above this stops the run
   Real min_dt_ratio = 1e-3;   ///< dt below this times the initial dt stops the run
+  /// A fluid particle that crosses a structure's interface surface stops a coupled run (`structure_crossing:
+  /// fatal`) instead of being counted (`count`, the default; crossing.hpp, metric particles_through_structure).
+  bool structure_crossing_fatal = false;
 };
 
 struct HydrostaticAnalysis {

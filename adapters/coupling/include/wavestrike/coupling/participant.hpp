@@ -75,6 +75,11 @@ class Participant {
   void set_interface_nodes(std::vector<std::int64_t> ids, std::vector<double> positions,
                            std::vector<double> volumes, int dim);
 
+  /// FE only, optional, after set_interface_nodes() and before initialize(): the interface's surface
+  /// as facets of indices into the ids given there (CouplingSetup::facets: 2 per facet in 2D, 4 in 3D).
+  /// The SPH counts the fluid particles that cross them. Only rank 0's argument is used.
+  void set_interface_facets(std::vector<std::int32_t> facets);
+
   /// Handshake with the coupler: role, protocol version, case-file hash (a different case file than
   /// the coupler's stops the job naming both hashes), FE's interface nodes. Collective in the group.
   void initialize();

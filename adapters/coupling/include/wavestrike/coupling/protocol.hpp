@@ -19,7 +19,7 @@
 namespace wavestrike::coupling {
 
 inline constexpr std::uint32_t kProtocolMagic = 0x50435357;  // "WSCP" little-endian
-inline constexpr std::uint16_t kProtocolVersion = 2;  // 2: Welcome carries the transient start
+inline constexpr std::uint16_t kProtocolVersion = 3;  // 2: Welcome carries the transient start; 3: interface facets
 
 /// A malformed, unexpected or out-of-step message. what() says who sent what, and in which window.
 class ProtocolError : public std::runtime_error {
@@ -69,6 +69,7 @@ struct Hello {
   std::vector<std::int64_t> node_ids;   ///< FE only
   std::vector<double> positions;        ///< FE only, initial, node_count * dim
   std::vector<double> volumes;          ///< FE only, per node
+  std::vector<std::int32_t> facets;     ///< FE only, optional: CouplingSetup::facets
 };
 
 struct Welcome {

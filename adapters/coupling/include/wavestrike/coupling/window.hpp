@@ -68,6 +68,10 @@ struct CouplingSetup {
   std::vector<std::int64_t> node_ids;        ///< interface node ids (the FE's numbering)
   std::vector<double> node_volumes;          ///< per node, m^3 (2D: m^2), the volume the contact kernel weights
   std::vector<double> initial_positions;     ///< node_count * dim, m
+  /// The interface's surface, optional (empty: nodes only): facets as indices into node_ids, 2 per
+  /// facet in 2D (a segment), 4 per facet in 3D (a quad a b c d; a triangle repeats c as d). The SPH
+  /// uses them to count particles that cross the structure (sph/include/wavestrike/sph/crossing.hpp).
+  std::vector<std::int32_t> facets;
   double window_timeout_s = 60.0;            ///< every wait of the job gives up after this long
   std::int64_t relaxation_ticks = 0;         ///< length of the relaxation phase; 0 = no relaxation
   std::string relaxation_constraints = "none";
