@@ -25,3 +25,45 @@ add_test(NAME coupled_elastic_gate_2d
           ${PROJECT_SOURCE_DIR}/cases/elastic_gate_2d/case.yaml ${CMAKE_CURRENT_BINARY_DIR}/runs/elastic_gate_2d
           --job-timeout 300 --expect-miss)
 set_tests_properties(coupled_elastic_gate_2d PROPERTIES LABELS validation TIMEOUT 420 RUN_SERIAL TRUE)
+
+# Issue 12: plate_hydrostatic_2d (Fourey et al. 2017), a 2 m water column on a clamped-clamped aluminium
+# strip: the mean mid-span deflection over 0.25-0.5 s within 5 % of 7.06e-5 m (the static plate solution,
+# plane strain, water and the strip's own weight: cases/plate_hydrostatic_2d/README.md), recomputed from
+# fe/history.csv with the threshold given here, and no particle through the strip. dp = 0.04 m in the
+# default suite (~40 s on the shared 2 cores), the case's dp = 0.02 m under validation_long (~2.5 min).
+foreach(variant dp_0.04 case)
+  if(variant STREQUAL "case")
+    set(name plate_hydrostatic_2d)
+    set(label validation_long)
+  else()
+    set(name plate_hydrostatic_2d_${variant})
+    set(label validation)
+  endif()
+  add_test(NAME coupled_${name}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_probe_mean.py $<TARGET_FILE:wavestrike>
+            ${PROJECT_SOURCE_DIR}/cases/plate_hydrostatic_2d/${variant}.yaml ${CMAKE_CURRENT_BINARY_DIR}/runs/${name}
+            --history fe/history.csv --column midspan_uy --window 0.25 0.5 --reference=-7.06e-5
+            --relative-tolerance 0.05 --job-timeout 900)
+  set_tests_properties(coupled_${name} PROPERTIES LABELS ${label} TIMEOUT 1200 RUN_SERIAL TRUE)
+endforeach()
+
+# Issue 12: wedge_constant_speed_2d, a rigid 20 deg wedge at a prescribed 2 m/s into calm water (~25 s on the
+# shared 2 cores). One run (a fixture), then scripts/wedge_entry_analysis.py against FORMULAS.md 4a with the
+# thresholds given here: the force coefficient F/(rho V^3 t) between von Karman and Wagner and above their
+# midpoint (met: 44.2 against 23.7 and 58.5), and the wetted half-width within 10 % RMS of Wagner's, which is
+# missed (19.4 %: the spray root's pressure peak is not resolved in the particles' pressure noise at dp = 0.01
+# m; docs/notes/issue-12.md): an expected failure (WILL_FAIL) that passes once it is met.
+set(wedge_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/wedge_constant_speed_2d)
+add_test(NAME coupled_wedge_constant_speed_2d_run
+  COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/wedge_constant_speed_2d/case.yaml
+          --out ${wedge_dir} --timeout 600)
+set_tests_properties(coupled_wedge_constant_speed_2d_run PROPERTIES LABELS validation TIMEOUT 700 RUN_SERIAL TRUE
+  FIXTURES_SETUP wedge_constant_speed_2d)
+add_test(NAME coupled_wedge_constant_speed_2d_force_coefficient
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wedge_entry_analysis.py ${wedge_dir} --check-force)
+add_test(NAME coupled_wedge_constant_speed_2d_half_width_error
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wedge_entry_analysis.py ${wedge_dir}
+          --max-half-width-error 0.10)
+set_tests_properties(coupled_wedge_constant_speed_2d_force_coefficient coupled_wedge_constant_speed_2d_half_width_error
+  PROPERTIES LABELS validation TIMEOUT 120 FIXTURES_REQUIRED wedge_constant_speed_2d)
+set_tests_properties(coupled_wedge_constant_speed_2d_half_width_error PROPERTIES WILL_FAIL TRUE)
