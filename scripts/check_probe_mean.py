@@ -40,7 +40,10 @@ names = [h.split(" [")[0] for h in rows[0]]
 if a.column not in names:
     sys.exit(f"{a.out}/{a.history}: no column {a.column}")
 k = names.index(a.column)
-vals = [float(r[k]) for r in rows[1:] if r and a.window[0] <= float(r[0]) <= a.window[1] and r[k] not in ("", "nan")]
+# a coupled history holds the relaxation's rows too (its clock restarts at 0): the transient's only
+ph = names.index("phase") if "phase" in names else None
+vals = [float(r[k]) for r in rows[1:] if r and a.window[0] <= float(r[0]) <= a.window[1] and r[k] not in ("", "nan")
+        and (ph is None or float(r[ph]) == 1.0)]
 if not vals:
     sys.exit(f"{a.out}/{a.history}: no samples of {a.column} in [{a.window[0]}, {a.window[1]}] s")
 mean = sum(vals) / len(vals)

@@ -67,3 +67,23 @@ add_test(NAME coupled_wedge_constant_speed_2d_half_width_error
 set_tests_properties(coupled_wedge_constant_speed_2d_force_coefficient coupled_wedge_constant_speed_2d_half_width_error
   PROPERTIES LABELS validation TIMEOUT 120 FIXTURES_REQUIRED wedge_constant_speed_2d)
 set_tests_properties(coupled_wedge_constant_speed_2d_half_width_error PROPERTIES WILL_FAIL TRUE)
+
+# Issue 12: plate_hydrostatic_3d/relaxed.yaml, a 1 m water column on a clamped square aluminium shell plate
+# after a 0.3 s coupled relaxation (~3-4 min on the shared 2 cores: validation_long). Centre deflection within
+# 5 % of 0.00126 q a^4 / D = 2.635e-4 m (met: +2.3 %); the water's vertical force on the plate within 1 % of
+# its weight 9810 N (missed: -2.9 %, cases/plate_hydrostatic_3d/README.md): checked as the known shortfall.
+set(plate3d_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/plate_hydrostatic_3d_relaxed)
+add_test(NAME coupled_plate_hydrostatic_3d_centre_deflection
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_probe_mean.py $<TARGET_FILE:wavestrike>
+          ${PROJECT_SOURCE_DIR}/cases/plate_hydrostatic_3d/relaxed.yaml ${plate3d_dir}
+          --history fe/history.csv --column centre_uz --window 0.0 0.1 --reference=-2.635e-4
+          --relative-tolerance 0.05 --job-timeout 1800)
+set_tests_properties(coupled_plate_hydrostatic_3d_centre_deflection PROPERTIES LABELS validation_long TIMEOUT 2000
+  RUN_SERIAL TRUE FIXTURES_SETUP plate_hydrostatic_3d)
+add_test(NAME coupled_plate_hydrostatic_3d_contact_force
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_probe_mean.py $<TARGET_FILE:wavestrike>
+          ${PROJECT_SOURCE_DIR}/cases/plate_hydrostatic_3d/relaxed.yaml ${plate3d_dir}
+          --history sph/history.csv --column contact_force_z --window 0.0 0.1 --reference=-9810
+          --relative-tolerance 0.01 --no-run --expect-miss)
+set_tests_properties(coupled_plate_hydrostatic_3d_contact_force PROPERTIES LABELS validation_long TIMEOUT 60
+  FIXTURES_REQUIRED plate_hydrostatic_3d)
