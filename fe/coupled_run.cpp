@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -52,6 +53,12 @@ class FeBackend final : public structure::Backend {
                                ": the structure has no interface nodes (a rigid body or a contact: true part)");
     s.positions(n.positions);
     n.areas.assign(s.interface_area().begin(), s.interface_area().end());
+    // The facets as indices into the interface nodes (the SPH counts particles crossing them). A node can
+    // appear twice in interface_nodes() only if two parts share it; the first entry is used.
+    std::map<int, std::int32_t> index_of;
+    for (std::size_t k = 0; k < s.interface_nodes().size(); ++k)
+      index_of.emplace(s.interface_nodes()[k], static_cast<std::int32_t>(k));
+    for (int node : s.interface_facets()) n.facets.push_back(index_of.at(node));
     return n;
   }
 

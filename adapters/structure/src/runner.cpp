@@ -47,6 +47,7 @@ int run_job(coupling::Participant& part, Backend& b, const RunContext& ctx) {
   if (nodes.ids.empty()) part.abort(ctx.case_file + ": the structure has no interface nodes");
   const int dim = nodes.dim;
   part.set_interface_nodes(std::move(nodes.ids), std::move(nodes.positions), std::move(nodes.areas), dim);
+  if (!nodes.facets.empty()) part.set_interface_facets(std::move(nodes.facets));
   part.initialize();
 
   const bool root = part.rank() == 0;

@@ -70,6 +70,10 @@ struct InterfaceNodes {
   std::vector<std::int64_t> ids;    ///< unique, the back end's own numbering (shown in messages)
   std::vector<double> positions;    ///< initial, ids.size() * dim, m
   std::vector<double> areas;        ///< tributary (wetted) area per node > 0, m^2 (2D: m^2 per metre)
+  /// Optional: the interface's surface as facets of indices into `ids` (2 per facet in 2D, 4 in 3D; a
+  /// triangle repeats its third vertex). The SPH counts the fluid particles that cross them
+  /// (particles_through_structure); empty: not counted.
+  std::vector<std::int32_t> facets;
 };
 
 /// Energies at the end of the last sub-step, J (2D: J/m). NaN: the back end does not compute it.
