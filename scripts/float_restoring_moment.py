@@ -40,6 +40,10 @@ ap.add_argument("--out", default=os.path.join(root, "out", "float_restoring_mome
 ap.add_argument("--build", default=os.path.join(root, "build"))
 ap.add_argument("--launcher", help="the wavestrike launcher (default: BUILD/bin/wavestrike)")
 ap.add_argument("--job-timeout", type=int, help="passed to `wavestrike run --timeout` [s]")
+ap.add_argument("--interface", choices=["contact_potential", "boundary_particles"],
+                help="the case copies' interface model (default: the case's own)")
+ap.add_argument("--check-moment", type=float, metavar="TOL_NM",
+                help="exit 1 unless every held run's moment is Archimedes' within TOL_NM [N m/m]")
 ap.add_argument("--reuse", action="store_true", help="take existing runs' output instead of running them again")
 ap.add_argument("--check-heave", type=float, metavar="TOL_DP",
                 help="exit 1 unless every held run's centre height is Archimedes' within TOL_DP particle spacings "
@@ -132,6 +136,9 @@ def case_copy(dp, theta):
     s = one(r"(relaxation:\s*\{duration:\s*)[0-9.eE+-]+", rf"\g<1>{args.relaxation:g}", s, "coupling relaxation duration")
     s = one(r"^(\s*)probes:\n", r"\1probes:\n\1  - {name: moment, body: float, quantity: interface_moment}\n", s, "probes")
     s = one(r"^name:\s*(\S+)", rf"name: \1_held_{theta:g}deg_dp{dp:g}", s, "name")
+    if args.interface:
+        s = re.sub(r"^interface:.*\n", "", s, flags=re.M)
+        s = one(r"^(structure:)", rf"interface: {args.interface}\n\1", s, "structure section")
     return s
 
 
@@ -273,8 +280,16 @@ fig.tight_layout()
 fig.savefig(os.path.join(args.out, "restoring_moment.png"), dpi=120)
 print(f"wrote {os.path.join(args.out, 'restoring_moment.csv')} and restoring_moment.png")
 
+failed = []
+if args.check_moment is not None:
+    for r in results:
+        dm = r["moment_sph_Nm"] - r["moment_archimedes_Nm"]
+        ok = abs(dm) <= args.check_moment
+        print(f"check dp {r['dp_m']:g} tilt {r['theta_deg']:g}: moment {r['moment_sph_Nm']:+.5f} N m/m against Archimedes "
+              f"{r['moment_archimedes_Nm']:+.5f} (difference {dm:+.5f}, limit {args.check_moment:g}): {'ok' if ok else 'FAIL'}")
+        if not ok:
+            failed.append(r)
 if args.check_heave is not None:
-    failed = []
     for r in results:
         dz = r["centre_y_sph_m"] - r["centre_y_archimedes_m"]
         df = r["force_y_sph_N"] / (mass * g) - 1
@@ -285,4 +300,4 @@ if args.check_heave is not None:
               f"{'ok' if ok else 'FAIL'}")
         if not ok:
             failed.append(r)
-    sys.exit(1 if failed else 0)
+sys.exit(1 if failed else 0)

@@ -1,6 +1,7 @@
 # The SPH library (wavestrike::sph) and the standalone program wavestrike-sph.
 add_library(wavestrike_sph
   src/analysis.cpp
+  src/boundary_particles.cpp
   src/case_config.cpp
   src/cell_list.cpp
   src/contact.cpp

@@ -326,7 +326,7 @@ SphCase load_sph_case(const std::string& path) { return parse_sph_case(CaseNode:
 SphCase parse_sph_case(const CaseNode& root) {
   std::vector<std::string> top{"name",  "dimension", "gravity", "time",   "fluid",  "numerics",
                                "geometry", "motions", "relaxation", "checks", "analysis", "contact",
-                               "probes", "metrics"};
+                               "interface", "probes", "metrics"};
   for (const auto& k : foreign_top_level_keys()) top.push_back(k);
   root.allow_keys(top);
 
@@ -481,6 +481,16 @@ SphCase parse_sph_case(const CaseNode& root) {
 
   c.contact = parse_contact(root, c.dp);
   c.coupled = root.has("structure");
+  // The contact potential stays the default (the paper's model); the contact section is still read, for
+  // the FE's node volumes and so that a copy of a case differing only in this key runs.
+  c.interface_model = root.choice_or("interface", "contact_potential", {"contact_potential", "boundary_particles"}) ==
+                              "boundary_particles"
+                          ? InterfaceModel::boundary_particles
+                          : InterfaceModel::contact_potential;
+  if (c.interface_model == InterfaceModel::boundary_particles && dim != 2)
+    root.fail("interface", "boundary_particles is built for 2D closed bodies only; a 3D case uses contact_potential");
+  if (c.interface_model == InterfaceModel::boundary_particles && !c.coupled)
+    root.fail("interface", "boundary_particles needs a coupled structure (a structure: section)");
   if (c.coupled && !c.contact.enabled)
     root.fail("contact", "a case with a structure needs a contact section (stiffness, exponent, dp_avg)");
   if (c.contact.enabled && c.contact.dp_avg >= 2 * c.h())

@@ -458,7 +458,7 @@ Vec<D> ProbeSet<D>::wall_force(const Solver<D>& s, const K& kernel, int wall) co
     const auto ranges = cl.neighbour_ranges(0, c);
     for (std::uint32_t j = cl.begin(1, c); j < cl.end(1, c); ++j) {
       const auto k = static_cast<std::size_t>(p.id[j]) - n_fluid_;
-      if (wall_region_[k] != wall) continue;
+      if (k >= wall_region_.size() || wall_region_[k] != wall) continue;  // a structure's boundary particle
       const Real prj = p.p[j] / (p.rho[j] * p.rho[j]);
       Vec<D> fj = Vec<D>::Zero();
       for (const auto& [b, e] : ranges)

@@ -26,7 +26,31 @@ void unflatten(const std::vector<double>& in, std::vector<Vec<D>>& v, const std:
 template <int D>
 void write_restart(const Solver<D>& s, const std::string& path, const std::string& phase) {
   common::RestartData r;
-  const auto& p = s.particles();
+  // Boundary particles of the structure are not stored: they are rebuilt on the interface nodes with
+  // the first window of the run that reads the file (a restart holds the case's own particles).
+  ParticleSet<D> without_boundary;
+  if (s.boundary_particle_count() > 0) {
+    const auto& all = s.particles();
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all.motion[i] == kInterfaceMotion) continue;
+      const std::size_t k = without_boundary.size();
+      without_boundary.resize(k + 1);
+      without_boundary.x[k] = all.x[i];
+      without_boundary.v[k] = all.v[i];
+      without_boundary.a[k] = all.a[i];
+      without_boundary.x0[k] = all.x0[i];
+      without_boundary.v_prev[k] = all.v_prev[i];
+      without_boundary.rho_prev[k] = all.rho_prev[i];
+      without_boundary.rho[k] = all.rho[i];
+      without_boundary.drho[k] = all.drho[i];
+      without_boundary.p[k] = all.p[i];
+      without_boundary.mass[k] = all.mass[i];
+      without_boundary.kind[k] = all.kind[i];
+      without_boundary.motion[k] = all.motion[i];
+      without_boundary.id[k] = all.id[i];
+    }
+  }
+  const auto& p = s.boundary_particle_count() > 0 ? without_boundary : s.particles();
   r.texts["program"] = "wavestrike-sph";
   r.texts["case"] = s.config().name;
   r.texts["phase"] = phase;

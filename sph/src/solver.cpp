@@ -191,6 +191,14 @@ void Solver<D>::sort_by_cell() {
   permute(p_.motion);
   permute(p_.id);
   // p is recomputed from rho after every sort, so it needs no permutation.
+  if (!layout_.nodes.empty()) map_boundary_indices();
+}
+
+template <int D>
+void Solver<D>::map_boundary_indices() {
+  boundary_index_.resize(layout_.size());
+  for (std::size_t i = n_fluid_; i < p_.size(); ++i)
+    if (p_.motion[i] == kInterfaceMotion) boundary_index_[static_cast<std::size_t>(p_.id[i] - boundary_id0_)] = static_cast<std::uint32_t>(i);
 }
 
 template <int D>
@@ -211,7 +219,7 @@ void Solver<D>::update_walls(Real t) {
   const std::size_t n = p_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (p_.is_fluid(i) || p_.motion[i] == 0) continue;
+    if (p_.is_fluid(i) || p_.motion[i] == 0 || p_.motion[i] == kInterfaceMotion) continue;
     const int m = p_.motion[i];
     p_.x[i] = p_.x0[i] + disp[m];
     p_.v[i] = vel[m];
@@ -246,7 +254,8 @@ void Solver<D>::compute_rates() {
     wall_pressure_pass(k);
     fluid_rate_pass(k);
     contact_added_.clear();
-    if (nodes_ && c_.contact.enabled) contact_pass(k);
+    if (!layout_.nodes.empty()) boundary_force_pass(k);
+    if (nodes_ && c_.contact.enabled && !boundary_model()) contact_pass(k);
   });
 }
 
@@ -294,10 +303,88 @@ template <int D>
 void Solver<D>::update_contact() {
   // The particles have not moved since the rates were computed (the cell order still holds): take the
   // old contact accelerations out and add those of the nodes' new positions.
+  if (boundary_model()) {
+    try {
+      update_boundary_particles();
+    } catch (const std::invalid_argument& e) {
+      throw SphFailure(e.what(), -1, "", clock_.time(), clock_.step());
+    }
+    check_state_and_update_dt();
+    return;
+  }
   for (const auto& [i, da] : contact_added_) p_.a[i] -= da;
   contact_added_.clear();
   if (nodes_ && c_.contact.enabled) with_kernel<D>(c_.kernel, h_, [&](const auto& k) { contact_pass(k); });
   check_state_and_update_dt();
+}
+
+template <int D>
+void Solver<D>::update_boundary_particles() {
+  if (!nodes_) return;
+  InterfaceNodes<D>& nodes = *nodes_;
+  auto place = [&](std::size_t k, Vec<D>& x, Vec<D>& v) {
+    x.setZero();
+    v.setZero();
+    for (int m = 0; m < 3; ++m) {
+      x += layout_.weights[k][m] * nodes.x[layout_.nodes[k][m]];
+      v += layout_.weights[k][m] * nodes.v[layout_.nodes[k][m]];
+    }
+  };
+  if (layout_.nodes.empty()) {
+    // The first window: build the particles on the nodes and compute the rates with them in the sums.
+    layout_ = boundary_particle_layout<D>(nodes.x, c_.dp, c_.interface_layers);
+    if (layout_.nodes.empty()) throw std::invalid_argument("interface: boundary_particles: no boundary particle fits the body");
+    const std::size_t n0 = p_.size();
+    boundary_id0_ = 0;
+    for (std::size_t i = 0; i < n0; ++i) boundary_id0_ = std::max(boundary_id0_, p_.id[i] + 1);
+    p_.resize(n0 + layout_.size());
+    boundary_v_last_.assign(layout_.size(), Vec<D>::Zero());
+    body_force_.assign(layout_.size(), Vec<D>::Zero());
+    for (std::size_t k = 0; k < layout_.size(); ++k) {
+      const std::size_t i = n0 + k;
+      place(k, p_.x[i], p_.v[i]);
+      p_.x0[i] = p_.x[i];
+      p_.kind[i] = static_cast<std::uint8_t>(ParticleKind::wall);
+      p_.motion[i] = kInterfaceMotion;
+      p_.rho[i] = p_.rho_prev[i] = c_.rho0;
+      p_.mass[i] = c_.rho0 * volume_;
+      p_.id[i] = boundary_id0_ + static_cast<std::int64_t>(k);
+      boundary_v_last_[k] = p_.v[i];
+      if (!cells_.inside(p_.x[i]))
+        throw SphFailure("boundary particle outside the domain (geometry.domain)", p_.id[i], format_position<D>(p_.x[i]),
+                         clock_.time(), clock_.step());
+    }
+    boundary_v_last_valid_ = true;
+    compute_rates();
+  } else {
+    // The nodes at the window's start: the particles' state of now. The rates of now were computed in
+    // the last step with the predicted positions (predict_boundary_particles), an O(dt^3) difference;
+    // the force sent below is the one the fluid received from those same pairs.
+    const Real dt = dt_prev_;
+    for (std::size_t k = 0; k < layout_.size(); ++k) {
+      const std::size_t i = boundary_index_[k];
+      place(k, p_.x[i], p_.v[i]);
+      // The body's acceleration, for the Adami extrapolation (the nodes send no acceleration).
+      p_.a[i] = boundary_v_last_valid_ && dt > 0 ? Vec<D>((p_.v[i] - boundary_v_last_[k]) / dt) : Vec<D>::Zero();
+      boundary_v_last_[k] = p_.v[i];
+    }
+    boundary_v_last_valid_ = true;
+  }
+  // The fluid's force on each particle to its three nodes, w F: the same total force and moment.
+  nodes.force.assign(nodes.size(), Vec<D>::Zero());
+  for (std::size_t k = 0; k < layout_.size(); ++k)
+    for (int m = 0; m < 3; ++m) nodes.force[layout_.nodes[k][m]] += layout_.weights[k][m] * body_force_[k];
+}
+
+template <int D>
+void Solver<D>::predict_boundary_particles(Real dt) {
+  const std::size_t nb = layout_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < nb; ++k) {
+    const std::size_t i = boundary_index_[k];
+    p_.x[i] += dt * p_.v[i] + 0.5 * dt * dt * p_.a[i];
+    p_.v[i] += dt * p_.a[i];
+  }
 }
 
 namespace {
@@ -481,6 +568,66 @@ void Solver<D>::fluid_rate_pass(const K& kernel) {
   }
 }
 
+// The fluid's force on each boundary particle j: the reaction of every pair term that the fluid pass
+// gave a fluid particle i from j (eq. 7 with the same Pi_ij), so the two are equal and opposite:
+//   F_j = sum_i m_i m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij.
+// The same pairs (the 2h test is symmetric in i and j), each boundary particle summed by one thread in
+// index order: the result does not depend on the thread count.
+template <int D>
+template <class K>
+void Solver<D>::boundary_force_pass(const K& kernel) {
+  const Real support2 = kernel.support() * kernel.support();
+  std::array<const Real*, D> X, V;
+  for (int d = 0; d < D; ++d) {
+    X[d] = pos_[d].data();
+    V[d] = vel_[d].data();
+  }
+  const Real* rho = p_.rho.data();
+  const Real* mass = p_.mass.data();
+  const Real* pr2 = p_over_rho2_.data();
+  const Real eta2 = 0.01 * h_ * h_;
+  const Real visc = c_.alpha * h_ * c_.c0 * c_.wall_viscosity;
+  const std::size_t nb = layout_.size();
+  body_force_.resize(nb);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < nb; ++k) {
+    std::vector<std::uint32_t>& buf = neighbour_buffer_[omp_get_thread_num()];
+    const std::uint32_t j = boundary_index_[k];
+    Real xj[D], vj[D];
+    Vec<D> x;
+    for (int d = 0; d < D; ++d) {
+      xj[d] = X[d][j];
+      vj[d] = V[d][j];
+      x[d] = xj[d];
+    }
+    const auto ranges = cells_.neighbour_ranges(0, cells_.cell_of(x));
+    const std::size_t cnt = gather_neighbours<D>(ranges, X, xj, j, support2, buf);
+    const std::uint32_t* nb_i = buf.data();
+    const Real rhoj = rho[j], prj = pr2[j], mj = mass[j];
+    Real fx = 0, fy = 0, fz = 0;
+    for (std::size_t q = 0; q < cnt; ++q) {
+      const std::uint32_t i = nb_i[q];
+      Real dx[D], r2 = 0, vr = 0;
+      for (int d = 0; d < D; ++d) {
+        dx[d] = X[d][i] - xj[d];  // x_i - x_j, as in the fluid pass
+        r2 += dx[d] * dx[d];
+        vr += (V[d][i] - vj[d]) * dx[d];
+      }
+      const Real f = kernel.grad_factor_in_support(std::sqrt(r2));
+      const Real pi_ij = vr < 0 ? -visc * vr / (0.5 * (rho[i] + rhoj) * (r2 + eta2)) : 0.0;
+      const Real coef = mass[i] * mj * (pr2[i] + prj + pi_ij) * f;
+      fx += coef * dx[0];
+      fy += coef * dx[1];
+      if constexpr (D == 3) fz += coef * dx[D - 1];
+    }
+    Vec<D> fj;
+    fj[0] = fx;
+    fj[1] = fy;
+    if constexpr (D == 3) fj[D - 1] = fz;
+    body_force_[k] = fj;
+  }
+}
+
 template <int D>
 void Solver<D>::check_state_and_update_dt() {
   const std::size_t n = p_.size();
@@ -547,6 +694,7 @@ void Solver<D>::step(std::int64_t dt_ticks) {
   dt_prev_ = dt;
   const double t_new = common::SimClock::seconds(clock_.ticks() + dt_ticks);
   update_walls(t_new);
+  if (!layout_.nodes.empty()) predict_boundary_particles(dt);
   // Particles outside the grid cannot be sorted: check before the cell list is rebuilt.
   std::size_t outside = n;
 #pragma omp parallel for schedule(static) reduction(min : outside)

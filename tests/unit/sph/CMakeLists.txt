@@ -5,6 +5,7 @@ add_executable(test_sph_unit
   test_equation_of_state.cpp
   test_solver_conservation.cpp
   test_contact.cpp
+  test_boundary_particles.cpp
   test_geometry.cpp
   test_thread_tuner.cpp
   test_probes.cpp

@@ -115,6 +115,12 @@ struct SurgeFrontAnalysis {
 /// and the measurement).
 inline constexpr Real kCflStabilityLimit = 0.25;
 
+/// How the fluid and a coupled structure exchange force (`interface:`; issue 11).
+enum class InterfaceModel {
+  contact_potential,   ///< the paper's Cranfield contact potential between particles and nodes (contact.hpp)
+  boundary_particles,  ///< boundary particles on the body's wetted surface, in the fluid's sums (boundary_particles.hpp)
+};
+
 struct SphCase {
   std::string file, name;
   int dim = 2;
@@ -142,6 +148,8 @@ struct SphCase {
   std::vector<ProbeSpec> probes;
   std::vector<ProbeMetricSpec> probe_metrics;
   ContactSettings contact;  ///< particle-node contact (coupled runs)
+  InterfaceModel interface_model = InterfaceModel::contact_potential;
+  int interface_layers = 3;  ///< layers of boundary particles inside the body (3 dp > the support 2h = 2.6 dp)
   ContactCapacity contact_capacity;  ///< what the contact layer can hold (when contact.enabled)
   /// Settings that load but may fail at run time (printed by --check and at the start of a run).
   std::vector<std::string> warnings;

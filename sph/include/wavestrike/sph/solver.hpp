@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "wavestrike/common/sim_clock.hpp"
+#include "wavestrike/sph/boundary_particles.hpp"
 #include "wavestrike/sph/case_config.hpp"
 #include "wavestrike/sph/cell_list.hpp"
 #include "wavestrike/sph/contact.hpp"
@@ -108,6 +109,14 @@ class Solver {
   /// sum_i f_i . (dt v_i + dt^2/2 a_i), the displacement the next step gives each particle.
   double contact_work(Real dt) const;
 
+  /// Boundary particles of the structure (`interface: boundary_particles`): their count (0 until the
+  /// first update_contact() with the nodes builds them) and their layout on the interface nodes.
+  std::size_t boundary_particle_count() const { return layout_.size(); }
+  const BoundaryParticleLayout& boundary_layout() const { return layout_; }
+  /// Force of the fluid on each boundary particle at the state of the last rate evaluation [N (2D: N/m)],
+  /// indexed as the layout. It is the sum of the reactions of the fluid's pair terms with that particle.
+  const std::vector<Vec<D>>& boundary_forces() const { return body_force_; }
+
  private:
   void sort_by_cell();
   void update_walls(Real t);
@@ -118,6 +127,16 @@ class Solver {
   void fluid_rate_pass(const K& kernel);
   template <class K>
   void contact_pass(const K& kernel);
+  template <class K>
+  void boundary_force_pass(const K& kernel);
+  bool boundary_model() const { return c_.interface_model == InterfaceModel::boundary_particles; }
+  /// Places the boundary particles where the nodes are now (building them the first time) and sends
+  /// the fluid's force on them to the nodes.
+  void update_boundary_particles();
+  /// The boundary particles at t + dt, from their state at t (x + dt v + dt^2/2 a): the nodes of t + dt
+  /// arrive only with the next window, after the rates of t + dt are needed.
+  void predict_boundary_particles(Real dt);
+  void map_boundary_indices();
   void check_state_and_update_dt();
   static constexpr std::int64_t kEulerInterval = 40;
   template <class T>
@@ -145,6 +164,14 @@ class Solver {
   /// Contact accelerations added by the last contact pass (particle index, delta a), so that
   /// update_contact() can replace them without recomputing the fluid rates.
   std::vector<std::pair<std::uint32_t, Vec<D>>> contact_added_;
+  // Boundary particles (interface: boundary_particles): the layout on the nodes, the id of the first
+  // one (they follow the case's particles), the current index of each (by layout index, after each
+  // sort), their velocity at the last window (for the body's acceleration) and the fluid's force on them.
+  BoundaryParticleLayout layout_;
+  std::int64_t boundary_id0_ = 0;
+  std::vector<std::uint32_t> boundary_index_;
+  std::vector<Vec<D>> boundary_v_last_, body_force_;
+  bool boundary_v_last_valid_ = false;
 };
 
 }  // namespace wavestrike::sph
