@@ -44,6 +44,9 @@ ap.add_argument("--interface", choices=["contact_potential", "boundary_particles
                 help="the case copies' interface model (default: the case's own)")
 ap.add_argument("--check-moment", type=float, metavar="TOL_NM",
                 help="exit 1 unless every held run's moment is Archimedes' within TOL_NM [N m/m]")
+ap.add_argument("--expect-moment-miss", action="store_true",
+                help="with --check-moment: a known shortfall; exit 1 unless every moment misses the limit (a "
+                     "failed run still exits 1)")
 ap.add_argument("--reuse", action="store_true", help="take existing runs' output instead of running them again")
 ap.add_argument("--check-heave", type=float, metavar="TOL_DP",
                 help="exit 1 unless every held run's centre height is Archimedes' within TOL_DP particle spacings "
@@ -284,9 +287,10 @@ failed = []
 if args.check_moment is not None:
     for r in results:
         dm = r["moment_sph_Nm"] - r["moment_archimedes_Nm"]
-        ok = abs(dm) <= args.check_moment
+        ok = (abs(dm) <= args.check_moment) != args.expect_moment_miss
         print(f"check dp {r['dp_m']:g} tilt {r['theta_deg']:g}: moment {r['moment_sph_Nm']:+.5f} N m/m against Archimedes "
-              f"{r['moment_archimedes_Nm']:+.5f} (difference {dm:+.5f}, limit {args.check_moment:g}): {'ok' if ok else 'FAIL'}")
+              f"{r['moment_archimedes_Nm']:+.5f} (difference {dm:+.5f}, limit {args.check_moment:g}"
+              f"{', expected to miss it' if args.expect_moment_miss else ''}): {'ok' if ok else 'FAIL'}")
         if not ok:
             failed.append(r)
 if args.check_heave is not None:

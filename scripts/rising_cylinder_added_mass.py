@@ -19,6 +19,7 @@ With --history, also prints each run's mean acceleration over the first 0.5 s of
 import argparse
 import csv
 import math
+import sys
 
 import numpy as np
 
@@ -104,13 +105,13 @@ def solve_added_mass(outer, body):
     return RHO * float(np.sum(phi[nb:] * normal[nb:, 1] * length[nb:]))
 
 
-def early_acceleration(path, t1=0.5):
+def early_acceleration(path, t0=0.0, t1=0.5):
     with open(path) as f:
         rows = list(csv.reader(f))
     head = [h.split(" [")[0] for h in rows[0]]
     it, ip, iv = head.index("t"), head.index("phase"), head.index("vy_centre")
     data = np.array([[float(r[it]), float(r[iv])] for r in rows[1:] if r and float(r[ip]) == 1.0])
-    m = data[:, 0] <= t1
+    m = (data[:, 0] >= t0 - 1e-9) & (data[:, 0] <= t1 + 1e-9)
     return np.polyfit(data[m, 0], data[m, 1], 1)[0]
 
 
@@ -118,6 +119,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--panel", type=float, default=0.02, help="panel length [m]")
     ap.add_argument("--history", nargs="*", default=[], help="fe/history.csv of rising_cylinder runs")
+    ap.add_argument("--check-initial", type=float, metavar="TOL",
+                    help="exit 1 unless every run's initial_acceleration (the mean over 0.1-0.3 s after release, a "
+                         "linear fit of vy) is a0 within the relative TOL (issue 11: 0.05)")
     args = ap.parse_args()
     h = args.panel
     # Self-check: a cylinder in a 100 m box (walls Neumann, the top phi = 0): m_a -> rho pi R^2, up to the
@@ -131,9 +135,17 @@ def main():
     a0 = (RHO - RHO_B) * G * math.pi * R * R / (mb + ma)
     print(f"channel {WIDTH} m x water {DEPTH} m, cylinder R = {R} m at ({XC}, {YC}): added mass {ma:.1f} kg/m "
           f"= {ma / exact:.3f} rho pi R^2; initial acceleration a0 = {a0:.3f} m/s^2 (panel {h} m)")
+    failed = False
     for path in args.history:
         a = early_acceleration(path)
         print(f"  {path}: mean acceleration over the first 0.5 s {a:.3f} m/s^2 ({(a / a0 - 1) * 100:+.1f} % from a0)")
+        # initial_acceleration: 0.1-0.3 s, after the release transient and before drag (v < 0.7 m/s)
+        ai = early_acceleration(path, 0.1, 0.3)
+        ok = args.check_initial is None or abs(ai / a0 - 1) <= args.check_initial
+        print(f"  {path}: initial_acceleration (0.1-0.3 s) {ai:.3f} m/s^2 ({(ai / a0 - 1) * 100:+.1f} % from a0)"
+              + ("" if args.check_initial is None else f", limit {100 * args.check_initial:g} %: {'ok' if ok else 'FAIL'}"))
+        failed = failed or not ok
+    sys.exit(1 if failed else 0)
 
 
 if __name__ == "__main__":

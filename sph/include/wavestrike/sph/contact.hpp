@@ -17,7 +17,10 @@ namespace wavestrike::sph {
 
 struct ContactSettings {
   bool enabled = false;
-  Real stiffness = 0;   ///< K [Pa]
+  /// K [Pa/m^D] (2D: Pa/m^2 with forces per metre; 3D: Pa/m^3), not Pa: f = V_i V_j K n W^(n-1)/W0^n grad W has
+  /// units m^D m^D m^D m^-(D+1) K = m^(2D-1) K, a force [N/m^(3-D)], with V [m^D], W [m^-D], grad W [m^-(D+1)];
+  /// in 2D (N/m) that is K [N/m^4] = [Pa/m^2]. (Issue 11 wrote Pa/m^(D-1); the count above gives one power more.)
+  Real stiffness = 0;
   Real exponent = 4;    ///< n (>= 1)
   Real dp_avg = 0;      ///< average particle-node spacing [m]; default the particle spacing
   /// K given by the contact layer instead: `gap` (in particle spacings) is where a particle next to a
