@@ -122,6 +122,9 @@ def main():
     ap.add_argument("--check-initial", type=float, metavar="TOL",
                     help="exit 1 unless every run's initial_acceleration (the mean over 0.1-0.3 s after release, a "
                          "linear fit of vy) is a0 within the relative TOL (issue 11: 0.05)")
+    ap.add_argument("--expect-miss", action="store_true",
+                    help="with --check-initial: a known shortfall; exit 1 unless every run misses the limit (a "
+                         "missing or unreadable history still exits 1)")
     args = ap.parse_args()
     h = args.panel
     # Self-check: a cylinder in a 100 m box (walls Neumann, the top phi = 0): m_a -> rho pi R^2, up to the
@@ -143,8 +146,9 @@ def main():
         ai = early_acceleration(path, 0.1, 0.3)
         ok = args.check_initial is None or abs(ai / a0 - 1) <= args.check_initial
         print(f"  {path}: initial_acceleration (0.1-0.3 s) {ai:.3f} m/s^2 ({(ai / a0 - 1) * 100:+.1f} % from a0)"
-              + ("" if args.check_initial is None else f", limit {100 * args.check_initial:g} %: {'ok' if ok else 'FAIL'}"))
-        failed = failed or not ok
+              + ("" if args.check_initial is None else f", limit {100 * args.check_initial:g} %: {'within' if ok else 'missed'}"
+                                                  f"{' (expected to miss it)' if args.expect_miss else ''}"))
+        failed = failed or (ok == args.expect_miss if args.check_initial is not None else False)
     sys.exit(1 if failed else 0)
 
 
