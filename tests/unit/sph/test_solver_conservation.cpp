@@ -213,3 +213,40 @@ TEST(SolverConservation, InitialHydrostaticMass2D) {
 }
 
 }  // namespace
+
+// Relaxation damping (issue 11, item 4), measured: one free particle, no forces, damping c. The two-step
+// Verlet takes v^{n+1} from v^{n-1} and Solver::step multiplies it by exp(-c dt) once per step, so each
+// of the two leapfrog chains loses exp(-c dt) per 2 dt: the velocity decays at c/2, not at the stated c (the FE's relaxation damps at c). This checks the
+// known shortfall; the fix, exp(-c (dt_prev + dt)) on the Verlet steps, waits for the float cases to be
+// re-validated with it (their relaxation durations were set at today's rate).
+TEST(SolverRelaxation, DampingRateIsAboutHalfTheStatedRate) {
+  const std::string text = R"(
+name: damping
+dimension: 2
+time: {end: 1.0, output_interval: 0.01}
+fluid: {density: 1000, sound_speed: 20, gravity: [0, 0]}
+numerics: {particle_spacing: 0.01}
+geometry:
+  domain: {min: [-0.1, -0.1], max: [0.1, 0.1]}
+  fluid:
+    - box: {min: [0, 0], max: [0.01, 0.01]}
+)";
+  const SphCase c = parse_sph_case(CaseNode::load_string(text, "damping.yaml"));
+  Solver<2> s(c, build_particles<2>(c));
+  ASSERT_EQ(s.particles().size(), 1u);
+  s.mutable_particles().v[0] = Vec<2>(1.0, 0.0);
+  s.mutable_particles().v_prev[0] = Vec<2>(1.0, 0.0);
+  const double rate = 10.0;
+  s.set_damping(rate);
+  const std::int64_t dt = SimClock::to_ticks_nearest(1e-4);
+  const int steps = 400;
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(1);  // one particle: the parallel regions' start-up would be the whole cost
+  for (int k = 0; k < steps; ++k) s.step(dt);
+  omp_set_num_threads(threads_before);
+  const double t = steps * 1e-4;
+  const double measured = -std::log(s.particles().v[0][0]) / t;
+  // Per two steps the velocity falls by exp(-c dt): rate c/2 (the Euler step every kEulerInterval steps only
+  // hands one chain's value to the other; measured 0.5005 c over 2000 steps).
+  EXPECT_NEAR(measured / rate, 0.5, 0.01) << "measured damping rate " << measured << " 1/s for c = " << rate;
+}
