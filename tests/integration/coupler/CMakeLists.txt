@@ -59,18 +59,21 @@ set_tests_properties(coupled_held_float_rides_at_archimedes_draft PROPERTIES LAB
 # 0.006 N m/m: Archimedes' moment falls by 0.0028-0.0031 N m per degree of tilt near 26.565 deg, so a
 # moment within 0.006 at the exact equilibrium puts the model's static equilibrium within about 2 deg of
 # it, the case's +-2 deg band. With boundary particles (the body in the fluid's sums): -0.0008 measured.
+# 46 s of wall at a load of 5 on 2 cores, 3-4x that at a load of 10: both carry validation_long (outside the
+# default suite; `ctest -R held_float_moment` runs them).
 # With the contact potential: +0.024 (docs/notes/issue-4.md, issue-11.md): a known shortfall, checked as
 # such (--expect-moment-miss: the test fails if the run fails or if the moment comes within the limit).
 add_test(NAME coupled_held_float_moment_boundary_particles
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/float_restoring_moment.py
-          --launcher $<TARGET_FILE:wavestrike> --job-timeout 240 --spacings 0.01 --angles 26.565
+          --launcher $<TARGET_FILE:wavestrike> --job-timeout 800 --spacings 0.01 --angles 26.565
           --relaxation 3 --average 0.5 --interface boundary_particles
           --out ${CMAKE_CURRENT_BINARY_DIR}/runs/held_float_bp --check-moment 0.006 --check-heave 0.1)
-set_tests_properties(coupled_held_float_moment_boundary_particles PROPERTIES LABELS integration TIMEOUT 300)
+set_tests_properties(coupled_held_float_moment_boundary_particles PROPERTIES LABELS "integration;validation_long"
+  TIMEOUT 900)
 add_test(NAME coupled_held_float_moment_contact_potential
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/float_restoring_moment.py
-          --launcher $<TARGET_FILE:wavestrike> --job-timeout 240 --spacings 0.01 --angles 26.565
+          --launcher $<TARGET_FILE:wavestrike> --job-timeout 800 --spacings 0.01 --angles 26.565
           --relaxation 3 --average 0.5 --interface contact_potential
           --out ${CMAKE_CURRENT_BINARY_DIR}/runs/held_float_cp --check-moment 0.006 --expect-moment-miss)
 set_tests_properties(coupled_held_float_moment_contact_potential PROPERTIES LABELS "integration;validation_long"
-  TIMEOUT 300)
+  TIMEOUT 900)
