@@ -18,7 +18,8 @@ endforeach()
 # The same cases with the structure as boundary particles in the fluid's sums (issue 11; each copy
 # differs from its case only in `interface: boundary_particles`). The rising cylinder's copies miss the
 # case's 2.2-2.7 m/s band from above (dp 0.1: 3.274 m/s, docs/notes/issue-11.md): expected failures.
-# The floats' copies were not run to their end in issue 11's session: their outcome is unmeasured.
+# float_square_quarter's copy met both metrics in issue 11's session (64.09 deg); the half square's and the
+# rectangle's copies were not run: their outcome is unmeasured.
 foreach(case float_square_half/case_boundary_particles float_square_quarter/case_boundary_particles
              float_rectangle/case_boundary_particles rising_cylinder/dp_0.100_boundary_particles
              rising_cylinder/dp_0.050_boundary_particles rising_cylinder/dp_0.025_boundary_particles)
