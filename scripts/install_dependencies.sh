@@ -51,7 +51,7 @@ packages=(
   libeigen3-dev libhdf5-dev libyaml-cpp-dev libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
-  python3-matplotlib python3-numpy python3-scipy python3-h5py
+  python3-matplotlib python3-numpy python3-scipy python3-h5py python3-yaml
 )
 missing=()
 for p in "${packages[@]}"; do
