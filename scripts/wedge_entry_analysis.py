@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Rigid wedge entering calm water at constant speed (cases/wedge_constant_speed_2d): the vertical force
 coefficient F / (rho V^3 t) and the wetted half-width c(t) against the closed forms of FORMULAS.md 4a,
-read from ../shared/reference-data/wedge_rigid_theory/wedge_constant_velocity_theory.csv (Wagner 1932,
+read from cases/wedge_constant_speed_2d/wedge_constant_velocity_theory.csv, a copy of
+../shared/reference-data/wedge_rigid_theory/wedge_constant_velocity_theory.csv (Wagner 1932,
 von Karman 1929).
 
 * F(t): the water's vertical force on the wedge, `contact_force_y` of sph/history.csv [N/m].
@@ -31,8 +32,10 @@ import sys
 
 import numpy as np
 
-THEORY = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "reference-data",
-                      "wedge_rigid_theory", "wedge_constant_velocity_theory.csv")
+# A copy of ../shared/reference-data/wedge_rigid_theory/wedge_constant_velocity_theory.csv beside the case
+# (a clean clone has no ../shared).
+THEORY = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cases", "wedge_constant_speed_2d",
+                      "wedge_constant_velocity_theory.csv")
 
 
 def theory_row(path, beta):

@@ -286,8 +286,12 @@ int run_sweep(const Options& o) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     records[i] = record_of(dir, code, wall, timed_out, o.timeout_s);
     common::write_text_atomic((dir / "sweep_run.json").string(), records[i].to_json().dump(2) + "\n");
-    run_time_done += wall;
-    ++runs_done;
+    // The ETA averages the runs that ran: a setting refused before its job starts (exit 2, a fraction of
+    // a second) would make the remaining runs look far shorter than they are.
+    if (code != common::kExitBadInput) {
+      run_time_done += wall;
+      ++runs_done;
+    }
     last = names[i] + " " + records[i].status;
     write_csv(i + 1);
   }
