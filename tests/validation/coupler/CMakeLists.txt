@@ -98,7 +98,10 @@ add_test(NAME coupled_wedge_constant_speed_2d_half_width_error
           --max-half-width-error 0.10)
 set_tests_properties(coupled_wedge_constant_speed_2d_force_coefficient coupled_wedge_constant_speed_2d_half_width_error
   PROPERTIES LABELS validation TIMEOUT 120 FIXTURES_REQUIRED wedge_constant_speed_2d)
-set_tests_properties(coupled_wedge_constant_speed_2d_half_width_error PROPERTIES WILL_FAIL TRUE)
+# The expected failure must be the miss itself, not a crash of the analysis (WILL_FAIL would take either):
+# the test passes while the script reports the half-width check as FAIL, and fails once it is met.
+set_tests_properties(coupled_wedge_constant_speed_2d_half_width_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "half_width_error [0-9.]+ over [0-9]+ frames \\(tolerance 0.1\\): FAIL")
 
 # Issue 12: plate_hydrostatic_3d/relaxed.yaml, a 1 m water column on a clamped square aluminium shell plate
 # after a 0.3 s coupled relaxation (~3-4 min on the shared 2 cores: validation_long). Centre deflection within

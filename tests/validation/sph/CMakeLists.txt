@@ -30,7 +30,8 @@ set_tests_properties(sph.validation.DambreakPressure2D.peak_plateau PROPERTIES L
 # scripts/wave_flume_analysis.py against the issue's thresholds (FORMULAS.md 7.2's recommended pass):
 # period within 1 % and reflection below 10 % are met; the height within 5 %, its decay below 5 % over three
 # wavelengths and the wavelength within 2 % are missed at this spacing (the README's table) and marked
-# as the expected failure they are.
+# as the expected failure they are: the test passes while the script reports the height check as FAIL (a
+# crash of the analysis does not count as the expected failure).
 set(wave_flume_out ${CMAKE_CURRENT_BINARY_DIR}/wave_flume_2d_dp_0.02)
 add_test(NAME sph.validation.WaveFlume2D.run
          COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=2 $<TARGET_FILE:wavestrike-sph>
@@ -48,4 +49,5 @@ set_tests_properties(sph.validation.WaveFlume2D.run PROPERTIES LABELS validation
 set_tests_properties(sph.validation.WaveFlume2D.period_reflection PROPERTIES LABELS validation_long TIMEOUT 120
                      FIXTURES_REQUIRED sph_wave_flume_2d)
 set_tests_properties(sph.validation.WaveFlume2D.height_decay_wavelength PROPERTIES LABELS validation_long
-                     TIMEOUT 120 FIXTURES_REQUIRED sph_wave_flume_2d WILL_FAIL TRUE)
+                     TIMEOUT 120 FIXTURES_REQUIRED sph_wave_flume_2d
+                     PASS_REGULAR_EXPRESSION "check wave_height_error: [^\n]*: FAIL")
