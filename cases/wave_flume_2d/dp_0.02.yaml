@@ -10,9 +10,11 @@ fluid:
   density: 1000
   sound_speed: 20          # 10 sqrt(g (h + H)): Mach 0.1 at the shallow-water speed
   gravity: [0, -9.81]
+  artificial_viscosity: 0.01   # half the default: nu = alpha h c0 / 8 = 1e-3 m^2/s at dp 0.02 (README.md)
 numerics:
   particle_spacing: 0.02   # H/dp = 3
   kernel: wendland_c2
+  h_over_dp: 2.0           # not the default 1.3: at 1.3 the waves run 5-11 % fast (README.md, standing_wave_2d)
 motions:
   paddle: {type: piston_wave, wave: regular, depth: 0.4, height: 0.06, period: 1.2, order: 2, ramp: 2.4}
 damping_zones:
@@ -22,8 +24,8 @@ geometry:
   fluid:
     - box: {min: [0.0, 0.0], max: [10.6, 0.4]}
   walls:
-    - tank: {min: [-0.2, 0.0], max: [10.6, 0.6], layers: 3, open_top: true}
-    - box: {min: [-0.03, 0.0], max: [0.0, 0.6]}
+    - tank: {min: [-0.2, 0.0], max: [10.6, 0.6], open_top: true}   # layers: as deep as 2h
+    - box: {min: [-0.08, 0.0], max: [0.0, 0.6]}          # the paddle, 2h = 4 dp thick at dp 0.02
       motion: paddle
 probes:
   - {name: g_1L, type: wave_gauge, position: [1.936], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}

@@ -31,6 +31,23 @@ int parse_axis(const CaseNode& n, const std::string& key) {
 
 Shape parse_shape(const CaseNode& item, int dim, std::initializer_list<const char*> extra_keys);
 
+/// A tank wall must be as deep as the kernel's support 2h, or a particle at the wall sums over a truncated
+/// kernel there (the wall pressure and the wall's share of the density sums come out short). Not given: the
+/// fewest layers that reach 2h (3 at least, the value the 2D validation cases were run with). Given and
+/// too thin: a warning, kept because a thin wall is a legitimate choice for a cheap test.
+void resolve_tank_layers(Shape& s, SphCase& c, const std::string& where) {
+  for (Shape& part : s.parts) resolve_tank_layers(part, c, where);
+  if (s.kind != Shape::Kind::tank) return;
+  const int needed = static_cast<int>(std::ceil(2 * c.h_over_dp - 1e-9));
+  if (s.layers == 0) {
+    s.layers = std::max(3, needed);
+  } else if (s.layers < needed) {
+    c.warnings.push_back(fmt::format("{}: tank layers {} make the wall {} dp deep, less than the kernel support "
+                                     "2h = {:g} dp: particles at the wall see a truncated kernel",
+                                     where, s.layers, s.layers, 2 * c.h_over_dp));
+  }
+}
+
 std::vector<Shape> parse_shape_list(const CaseNode& parent, const std::string& key, int dim) {
   std::vector<Shape> out;
   for (const CaseNode& it : parent.sequence(key)) out.push_back(parse_shape(it, dim, {}));
@@ -63,7 +80,8 @@ Shape parse_shape(const CaseNode& item, int dim, std::initializer_list<const cha
     for (int d = 0; d < dim; ++d)
       if (!(s.max[d] > s.min[d])) b.fail("max", "every component of max must exceed the one of min");
     if (tank) {
-      s.layers = static_cast<int>(b.integer_or("layers", 3, Bounds::closed(1, 10)));
+      // 0: not given; resolve_tank_layers() makes the wall as deep as the kernel's support once h is known.
+      s.layers = b.has("layers") ? static_cast<int>(b.integer("layers", Bounds::closed(1, 10))) : 0;
       s.open_top = b.boolean_or("open_top", true);
     }
   } else if (item.has("circle") || item.has("sphere")) {
@@ -408,6 +426,8 @@ SphCase parse_sph_case(const CaseNode& root) {
   c.kernel = k == "wendland_c2" ? KernelType::wendland_c2 : KernelType::cubic_spline;
   c.dp = num.real("particle_spacing", Bounds::positive());
   c.h_over_dp = num.real_or("h_over_dp", 1.3, Bounds::closed(1.0, 2.5));
+  // Boundary particles fill the body as deep as the kernel's support (3 layers at least).
+  c.interface_layers = std::max(3, static_cast<int>(std::ceil(2 * c.h_over_dp - 1e-9)));
   // Stability limit of the time step dt = cfl min(h / (c0 + |v|max), sqrt(h / |a|max)) (Solver::stable_time_step).
   // Monaghan (1992, ARA&A 30, sec. 10) bounds the force criterion at 0.25 sqrt(h/|f|) and the Courant one at
   // 0.4 h/(c + ...); one cfl scales both here, so 0.25 is where both hold. Measured with this scheme (two-step
@@ -461,6 +481,7 @@ SphCase parse_sph_case(const CaseNode& root) {
     for (const CaseNode& w : geo.sequence("walls")) {
       WallRegion r;
       r.shape = parse_shape(w, dim, {"motion", "name"});
+      resolve_tank_layers(r.shape, c, fmt::format("{}:{}: {}", w.file(), w.line(), w.path()));
       if (w.has("name")) {
         r.name = w.text("name");
         if (r.name.empty()) w.fail("name", "must not be empty");

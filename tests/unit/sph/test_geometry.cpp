@@ -63,4 +63,31 @@ TEST(Geometry, PolygonInTheCaseFile) {
   }
 }
 
+// A tank wall is as deep as the kernel's support 2h unless the case says otherwise: at h = 2 dp the default
+// is 4 layers (a particle at the wall then sums a whole kernel), at h = 1.3 dp it stays 3; a thinner wall that
+// the case asks for is kept, with a warning that names the file and line.
+TEST(Geometry, TankLayersReachTheKernelSupport) {
+  const auto tank_case = [](const std::string& h_over_dp, const std::string& layers) {
+    return "name: t\ndimension: 2\ntime: {end: 0.1, output_interval: 0.05}\n"
+           "fluid: {density: 1000, sound_speed: 20, gravity: [0, -9.81]}\n"
+           "numerics: {particle_spacing: 0.01, h_over_dp: " + h_over_dp + "}\n"
+           "geometry:\n  domain: {min: [-0.1, -0.1], max: [0.3, 0.3]}\n"
+           "  fluid:\n    - box: {min: [0, 0], max: [0.1, 0.1]}\n"
+           "  walls:\n    - tank: {min: [0, 0], max: [0.2, 0.2]" + layers + "}\n";
+  };
+  const auto load = [](const std::string& text) {
+    return parse_sph_case(common::CaseNode::load_string(text, "tank.yaml"));
+  };
+  EXPECT_EQ(load(tank_case("2.0", "")).walls.at(0).shape.layers, 4);
+  EXPECT_EQ(load(tank_case("1.3", "")).walls.at(0).shape.layers, 3);
+  EXPECT_EQ(load(tank_case("2.0", "")).interface_layers, 4);
+  EXPECT_EQ(load(tank_case("1.3", "")).interface_layers, 3);
+  EXPECT_TRUE(load(tank_case("1.3", ", layers: 3")).warnings.empty());
+  const SphCase thin = load(tank_case("2.0", ", layers: 3"));
+  EXPECT_EQ(thin.walls.at(0).shape.layers, 3);
+  ASSERT_EQ(thin.warnings.size(), 1u);
+  EXPECT_NE(thin.warnings[0].find("tank.yaml:11"), std::string::npos) << thin.warnings[0];
+  EXPECT_NE(thin.warnings[0].find("kernel support"), std::string::npos) << thin.warnings[0];
+}
+
 }  // namespace

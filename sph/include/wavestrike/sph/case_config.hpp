@@ -165,7 +165,7 @@ struct SphCase {
   std::vector<ProbeMetricSpec> probe_metrics;
   ContactSettings contact;  ///< particle-node contact (coupled runs)
   InterfaceModel interface_model = InterfaceModel::contact_potential;
-  int interface_layers = 3;  ///< layers of boundary particles inside the body (3 dp > the support 2h = 2.6 dp)
+  int interface_layers = 3;  ///< layers of boundary particles inside the body: max(3, ceil(2h/dp)), as deep as the support
   ContactCapacity contact_capacity;  ///< what the contact layer can hold (when contact.enabled)
   /// Settings that load but may fail at run time (printed by --check and at the start of a run).
   std::vector<std::string> warnings;
