@@ -20,3 +20,12 @@ add_dependencies(conformance_tests wavestrike wavestrike-coupler wavestrike-conf
   wavestrike-fake-fe wavestrike-c-example)
 # Each job has the launcher's --timeout 60 (mpirun --timeout).
 gtest_discover_tests(conformance_tests PROPERTIES LABELS conformance TIMEOUT 120)
+# The CalculiX back end joins the suite where it is built (adapters/calculix: needs Debian's ccx source).
+if(TARGET wavestrike-ccx)
+  target_compile_definitions(conformance_tests PRIVATE WAVESTRIKE_HAVE_CCX=1)
+  add_dependencies(conformance_tests wavestrike-ccx)
+else()
+  add_test(NAME conformance_calculix_not_built
+           COMMAND sh -c "echo 'conformance for calculix skipped: wavestrike-ccx is not built (no CalculiX source; scripts/install_dependencies.sh --calculix)'; exit 77")
+  set_tests_properties(conformance_calculix_not_built PROPERTIES LABELS conformance SKIP_RETURN_CODE 77)
+endif()

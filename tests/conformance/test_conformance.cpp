@@ -55,6 +55,35 @@ std::string fmt_real(double v) {
   return s.str();
 }
 
+#ifdef WAVESTRIKE_HAVE_CCX
+/// A CalculiX deck of a free elastic block 0.1 m x 0.1 m around (0.5, 1.0), a plane-strain slab of one
+/// C3D8 element 1 m across z (u_z = 0 on all nodes): mass `mass` kg per metre, gravity `gravity` along y,
+/// explicit dynamics with NLGEOM over a period of 1 s (longer than every job here), zero *CLOAD entries on
+/// the interface set NALL (all 8 nodes: 4 twins, the outline 0.4 m long). A free body translating
+/// uniformly has no strain, so it moves as the closed forms whatever the material.
+std::string ccx_block_deck(double mass, double gravity) {
+  const std::string dir = std::string(WAVESTRIKE_TEST_TMP) + "/calculix_decks";
+  std::filesystem::create_directories(dir);
+  std::string grav;
+  if (gravity != 0)
+    grav = "*DLOAD\nEALL, GRAV, " + fmt_real(std::abs(gravity)) + ", 0., " + (gravity < 0 ? "-1." : "1.") + ", 0.\n";
+  const std::string text =
+      "*HEADING\nwavestrike conformance: a free elastic block (plane-strain slab of one C3D8)\n"
+      "*NODE, NSET=NALL\n1, 0.45, 0.95, 0.\n2, 0.55, 0.95, 0.\n3, 0.55, 1.05, 0.\n4, 0.45, 1.05, 0.\n"
+      "5, 0.45, 0.95, 1.\n6, 0.55, 0.95, 1.\n7, 0.55, 1.05, 1.\n8, 0.45, 1.05, 1.\n"
+      "*ELEMENT, TYPE=C3D8, ELSET=EALL\n1, 1, 2, 3, 4, 5, 6, 7, 8\n"
+      "*MATERIAL, NAME=BLOCK\n*ELASTIC\n1.0e6, 0.3\n*DENSITY\n" + fmt_real(mass / 0.01) + "\n"
+      "*SOLID SECTION, ELSET=EALL, MATERIAL=BLOCK\n*BOUNDARY\nNALL, 3, 3\n"
+      "*STEP, NLGEOM, INC=100000000\n*DYNAMIC, EXPLICIT\n1.0e-4, 1.0\n"
+      "*CLOAD\nNALL, 1, 0.\nNALL, 2, 0.\n" + grav +
+      "*NODE FILE, FREQUENCY=100\nU, V\n*END STEP\n";
+  std::ostringstream name;
+  name << dir << "/block_" << std::hash<std::string>{}(text) << ".inp";
+  if (!std::filesystem::exists(name.str())) std::ofstream(name.str()) << text;
+  return name.str();
+}
+#endif
+
 const std::vector<Fixture>& fixtures() {
   static const std::vector<Fixture> all = {
       {"fe",
@@ -82,6 +111,13 @@ const std::vector<Fixture>& fixtures() {
                 fmt_real(mass / 4) + "\n    gravity: [0.0, " + fmt_real(g) + "]\n" + (extra.empty() ? "" : "  " + extra);
        },
        4, 0.1, "  fail_at: 2.0e-4\n", "the point-mass solver failed as the case asked"},
+#ifdef WAVESTRIKE_HAVE_CCX
+      {"calculix",
+       [](double mass, double g, const std::string& extra) {
+         return "structure:\n  backend: calculix\n  deck: " + ccx_block_deck(mass, g) + "\n  interface: NALL\n" + extra;
+       },
+       4, 0.4, "", "non-finite position", false},
+#endif
   };
   return all;
 }

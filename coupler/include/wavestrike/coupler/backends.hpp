@@ -19,6 +19,7 @@ inline constexpr Backend kBackends[] = {
     {"fe", "wavestrike-fe", "wavestrike's explicit FE program", true},
     {"fake", "wavestrike-fake-fe", "prescribed node motion or free point masses, for tests of the coupling", true},
     {"c_example", "wavestrike-c-example", "free point masses: the C interface's example back end", true},
+    {"calculix", "wavestrike-ccx", "CalculiX ccx 2.20 with the coupling patch (adapters/calculix; built when its source is there)", true},
 };
 
 /// The back end called `name`, or nullptr.

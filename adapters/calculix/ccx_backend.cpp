@@ -1,0 +1,544 @@
+// wavestrike-ccx: CalculiX ccx 2.20 as a structure back end (`structure: {backend: calculix, deck: X.inp,
+// interface: NSET}`), through the project's seam (adapters/structure/backend.hpp).
+//
+// CalculiX owns its increment loop and the runner owns the window loop, so ccx's main runs on a thread of
+// its own and the two hand control to each other at the hooks the project's patch puts into ccx's
+// nonlinear dynamic loop (nonlingeo.patch, wavestrike_ccx_hooks.h): only one of the two threads runs at a
+// time (a mutex and a condition variable), so CalculiX's arrays are read and written here only while ccx
+// waits in a hook. Per window: advance() stores the held forces and the sub-step ends and lets ccx run;
+// each increment ends on the next sub-step end (explicit dynamics: one increment per sub-step; implicit:
+// ccx's own increments, bounded by the sub-step ends, cut-backs repeated by ccx); the forces enter as the
+// deck's concentrated loads (*CLOAD) on the interface nodes; after the window's last increment ccx waits
+// and the runner sends the state.
+//
+// The deck: one *STEP, NLGEOM with *DYNAMIC (EXPLICIT the target) whose period covers time.end, a node set
+// (the `interface`) with *CLOAD entries of 0 on it in directions 1..3, elements C3D8/C3D8R/C3D8I (their
+// faces on the set give the tributary areas). A 2D case (dimension: 2) is a plane-strain slab: one layer of
+// C3D8 elements across z with u_z = 0 (*BOUNDARY) on every node; its interface nodes are the twins (x, y)
+// of both faces, one 2D node each (the force per metre split over the twins times the slab thickness).
+#include <fmt/format.h>
+#include <pthread.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "wavestrike/common/case_file.hpp"
+#include "wavestrike/common/restart_file.hpp"
+#include "wavestrike/common/run_output.hpp"
+#include "wavestrike/common/sim_clock.hpp"
+#include "wavestrike/structure/backend.hpp"
+
+using ITG = int;  // CalculiX's integer in the Debian build (no -DINTSIZE64)
+#include "wavestrike_ccx_hooks.h"
+
+extern "C" int ccx_main(int argc, char** argv);  // ccx_2.20.c compiled with -Dmain=ccx_main
+
+namespace {
+using namespace wavestrike;
+namespace fs = std::filesystem;
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// The structure section of a calculix case.
+struct CcxCase {
+  std::string deck;       ///< absolute path of the .inp
+  std::string interface;  ///< the node set's name, upper case (CalculiX's names are)
+  int dim = 3;
+
+  static CcxCase load(const std::string& file) {
+    const auto root = common::CaseNode::load_file(file);
+    const auto s = root.map("structure");
+    s.allow_keys({"backend", "deck", "interface"});
+    CcxCase c;
+    c.dim = static_cast<int>(root.integer_or("dimension", 3, common::Bounds::closed(2, 3)));
+    fs::path deck = s.text("deck");
+    if (deck.is_relative()) deck = fs::absolute(fs::path(file).parent_path() / deck);
+    if (deck.extension() != ".inp") s.fail("deck", "must name a CalculiX input deck (.inp)");
+    std::ifstream in(deck);
+    if (!in) s.fail("deck", "cannot read " + deck.string());
+    c.deck = deck.lexically_normal().string();
+    c.interface = upper(s.text("interface"));
+    if (c.interface.empty() || c.interface.size() > 80) s.fail("interface", "a node set name of 1 to 80 characters");
+    // What can be seen without running ccx: the set and a *DYNAMIC step (names and keywords are case-free).
+    bool has_set = false, has_dynamic = false;
+    std::string line;
+    while (std::getline(in, line)) {
+      std::string u = upper(line);
+      u.erase(std::remove(u.begin(), u.end(), ' '), u.end());
+      if ((u.rfind("*NSET", 0) == 0 || u.rfind("*NODE", 0) == 0) && (u + ",").find("NSET=" + c.interface + ",") != std::string::npos) has_set = true;
+      if (u.rfind("*DYNAMIC", 0) == 0) has_dynamic = true;
+    }
+    if (!has_set) s.fail("interface", "the deck " + c.deck + " defines no *NSET, NSET=" + c.interface);
+    if (!has_dynamic) s.fail("deck", c.deck + " has no *DYNAMIC step (the coupling hooks are in ccx's nonlinear dynamic loop)");
+    return c;
+  }
+};
+
+/// What the ccx thread and the runner share; only one of the two runs at a time (`ccx_turn`).
+struct Shared {
+  std::mutex m;
+  std::condition_variable cv;
+  bool ccx_turn = true;  ///< false: ccx waits in a hook, the runner may touch CalculiX's arrays
+  bool set_up = false, ccx_ended = false;
+  std::string failure;  ///< set by the ccx thread: the reason the coupling cannot go on
+  pthread_t ccx_thread{};
+  std::atomic<bool> runner_done{false};
+  std::string log_file;
+
+  CcxCase cfg;
+  // The interface, from the set-up hook.
+  std::vector<int> nodes;        ///< CalculiX node numbers (1-based), grouped: group g is [group[g], group[g+1])
+  std::vector<std::size_t> group;
+  std::vector<double> area;      ///< per group, m^2 (2D: m^2 per metre)
+  std::vector<double> share;     ///< per group: the force on each member is F_group * share (2D: thickness / members)
+  std::vector<std::array<int, 3>> entry;  ///< per member node: its *CLOAD index per direction (-1: none)
+  std::vector<int> spare_entries;         ///< further *CLOAD entries on interface nodes: held at 0
+  double stable_dt = 0, tper = 0;
+  int mt = 4, nk = 0, ne = 0, mi0 = 0, nstate = 0;
+  bool is_explicit = true;
+  double *co = nullptr, *vold = nullptr, *veold = nullptr, *accold = nullptr, *sti = nullptr, *xstate = nullptr,
+         *energy = nullptr, *theta_at_setup = nullptr;
+  // The window ccx is running.
+  std::vector<double> force;      ///< per member node, 3 components, N
+  std::vector<double> sub_end;    ///< the window's sub-step ends, s on the step clock (theta * tper)
+  std::size_t next_sub = 0;
+  bool ends_sub_step = false;     ///< the running increment ends on sub_end[next_sub]
+  std::vector<double> resume_accold;  ///< a restart's accelerations, put back at the first increment
+  long long increments = 0;
+  double ccx_wall_s = 0;          ///< wall time ccx ran (its share of the job)
+};
+Shared* g = nullptr;  // the hooks are C functions: the one coupling of this process
+
+void wait_for_turn(std::unique_lock<std::mutex>& lock, bool ccx) {
+  g->cv.wait(lock, [&] { return g->ccx_turn == ccx || (!ccx && g->ccx_ended); });
+}
+
+/// ccx thread: gives the runner its turn and waits for the next one.
+void hand_to_runner(std::unique_lock<std::mutex>& lock) {
+  g->ccx_turn = false;
+  g->cv.notify_all();
+  wait_for_turn(lock, true);
+}
+
+/// ccx thread: the coupling cannot go on. The runner gets the reason; ccx waits for good (the process ends
+/// with the runner's failure path, not with CalculiX's own exit).
+[[noreturn]] void ccx_fail(std::unique_lock<std::mutex>& lock, const std::string& why) {
+  g->failure = why;
+  g->ccx_turn = false;
+  g->cv.notify_all();
+  for (;;) g->cv.wait(lock);
+}
+
+double quad_area(const double* a, const double* b, const double* c, const double* d) {
+  // Half the norm of the diagonals' cross product: the area of a planar quadrilateral.
+  const double p[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]}, q[3] = {d[0] - b[0], d[1] - b[1], d[2] - b[2]};
+  const double n[3] = {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
+  return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+void* ccx_thread_main(void* arg) {
+  auto* argv = static_cast<std::vector<std::string>*>(arg);
+  std::vector<char*> a;
+  for (auto& s : *argv) a.push_back(s.data());
+  a.push_back(nullptr);
+  ccx_main(static_cast<int>(argv->size()), a.data());
+  std::unique_lock lock(g->m);
+  g->ccx_ended = true;
+  if (g->failure.empty())
+    g->failure = g->set_up ? "CalculiX ended its last step before the coupled run's end (see " + g->log_file + ")"
+                           : "CalculiX ended without reaching a coupled step: the deck needs *STEP, NLGEOM with *DYNAMIC "
+                             "(see " + g->log_file + ")";
+  g->cv.notify_all();
+  for (;;) g->cv.wait(lock);  // the runner ends the process
+}
+
+/// CalculiX stops the process itself on its own errors (its subroutine stop: exit(201)): say why on stderr.
+void on_exit() {
+  if (!g || g->runner_done || !pthread_equal(pthread_self(), g->ccx_thread)) return;
+  std::ifstream in(g->log_file);
+  std::string line, errors;
+  int keep = 0;
+  while (std::getline(in, line)) {
+    if (line.find("*ERROR") != std::string::npos) keep = 4, errors.clear();
+    if (keep > 0) errors += "  " + line + "\n", --keep;
+  }
+  std::fprintf(stderr, "wavestrike-ccx: CalculiX stopped the process (its own error; %s):\n%s", g->log_file.c_str(),
+               errors.c_str());
+}
+
+class CcxBackend final : public structure::Backend {
+ public:
+  CcxBackend(const CcxCase& c, const structure::RunContext& ctx) : ctx_(ctx) {
+    if (ctx.size != 1) throw std::runtime_error("wavestrike-ccx runs on one rank (CalculiX is one process)");
+    common::make_output_dir(ctx.out_dir);
+    const fs::path dir = fs::absolute(ctx.out_dir);
+    const std::string job = (dir / fs::path(c.deck).stem()).string();
+    fs::copy_file(c.deck, job + ".inp", fs::copy_options::overwrite_existing);
+    g = new Shared;  // never freed: the ccx thread waits on it until the process ends
+    g->cfg = c;
+    g->log_file = (dir / "ccx.log").string();
+    // CalculiX talks on stdout: into the FE folder beside its .frd and .dat.
+    std::fflush(stdout);
+    if (!std::freopen(g->log_file.c_str(), "w", stdout)) throw std::runtime_error("cannot write " + g->log_file);
+    std::atexit(on_exit);
+    if (ctx.threads > 0) setenv("OMP_NUM_THREADS", std::to_string(ctx.threads).c_str(), 1);
+    argv_ = {"ccx", "-i", job};
+    pthread_attr_t attr;
+    pthread_attr_init(&attr);
+    pthread_attr_setstacksize(&attr, std::size_t{512} << 20);  // ccx's Fortran keeps large arrays on the stack
+    if (pthread_create(&g->ccx_thread, &attr, ccx_thread_main, &argv_) != 0) throw std::runtime_error("cannot start ccx");
+    pthread_attr_destroy(&attr);
+    std::unique_lock lock(g->m);
+    g->cv.wait(lock, [] { return g->set_up || g->ccx_ended || !g->failure.empty(); });
+    if (!g->failure.empty()) throw std::runtime_error(c.deck + ": " + g->failure);
+  }
+  ~CcxBackend() override {
+    if (g) g->runner_done = true;
+  }
+
+  structure::InterfaceNodes interface_nodes() override {
+    structure::InterfaceNodes n;
+    n.dim = g->cfg.dim;
+    for (std::size_t k = 0; k + 1 < g->group.size(); ++k) n.ids.push_back(g->nodes[g->group[k]]);
+    std::vector<double> v;
+    interface_state(n.positions, v);
+    n.areas = g->area;
+    return n;
+  }
+
+  void interface_state(std::vector<double>& x, std::vector<double>& v) override {
+    const int dim = g->cfg.dim;
+    const std::size_t ng = g->group.size() - 1;
+    x.assign(ng * dim, 0.0);
+    v.assign(ng * dim, 0.0);
+    for (std::size_t k = 0; k < ng; ++k) {
+      const int n = g->nodes[g->group[k]] - 1;  // the group's first member (2D: its twins move with it)
+      for (int d = 0; d < dim; ++d) {
+        x[k * dim + d] = g->co[3 * n + d] + g->vold[g->mt * n + 1 + d];
+        v[k * dim + d] = g->veold[g->mt * n + 1 + d];
+      }
+    }
+  }
+
+  double stable_time_step() override { return g->stable_dt; }
+
+  void set_relaxation(bool on) override {
+    if (on) throw structure::Failure("wavestrike-ccx has no dynamic relaxation (give the case no relaxation phase)");
+  }
+
+  void advance(const structure::Window& w, std::span<const double> f) override {
+    const int dim = g->cfg.dim;
+    const std::size_t ng = g->group.size() - 1;
+    if (f.size() != ng * dim) throw std::runtime_error(fmt::format("forces of {} values for {} nodes", f.size(), ng));
+    std::unique_lock lock(g->m);
+    if (!g->failure.empty()) throw structure::Failure(g->failure);
+    for (std::size_t k = 0; k < ng; ++k)
+      for (std::size_t i = g->group[k]; i < g->group[k + 1]; ++i)
+        for (int d = 0; d < 3; ++d) g->force[3 * i + d] = d < dim ? f[k * dim + d] * g->share[k] : 0.0;
+    g->sub_end.clear();
+    for (int k = 0; k < w.n_sub; ++k) g->sub_end.push_back(common::SimClock::seconds(w.sub_step_end_ticks(k + 1)));
+    g->next_sub = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    g->ccx_turn = true;
+    g->cv.notify_all();
+    wait_for_turn(lock, false);
+    g->ccx_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!g->failure.empty()) throw structure::Failure(g->failure);
+    ticks_ = w.t_ticks + w.dt_ticks;
+    std::vector<double> x, v;
+    lock.unlock();
+    interface_state(x, v);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!std::isfinite(x[i]) || !std::isfinite(v[i]))
+        throw structure::Failure(fmt::format("CalculiX: non-finite position or velocity of node {} at t = {:.6g} s",
+                                             g->nodes[g->group[i / dim]], w.t_end()));
+  }
+  std::int64_t time_ticks() const override { return ticks_; }
+
+  structure::Energies energies() const override { return {}; }  // ccx's energies: its .dat (*EL PRINT ELSE)
+
+  structure::Phase read_restart(const std::string& file) override {
+    const auto d = common::RestartData::read(file);
+    const auto restore = [&](const char* name, double* to, std::size_t n) {
+      const auto& a = d.real_array(name);
+      if (a.size() != n) throw std::runtime_error(fmt::format("{}: {} of {} values, the deck has {}", file, name, a.size(), n));
+      std::copy(a.begin(), a.end(), to);
+    };
+    const std::size_t nv = static_cast<std::size_t>(g->mt) * g->nk;
+    restore("vold", g->vold, nv);
+    restore("veold", g->veold, nv);
+    // ccx's initial-acceleration procedure at the step's start adds (f_ext - f_int) / m to accold
+    // (iniparll.c: accold += b); the state's own acceleration goes back in at the first increment.
+    g->resume_accold = d.real_array("accold");
+    if (g->resume_accold.size() != nv) throw std::runtime_error(file + ": accold of the wrong size");
+    std::fill(g->accold, g->accold + nv, 0.0);
+    restore("sti", g->sti, 6ull * g->mi0 * g->ne);
+    if (g->nstate > 0) restore("xstate", g->xstate, static_cast<std::size_t>(g->nstate) * g->mi0 * g->ne);
+    ticks_ = d.integer_array("clock").at(0);
+    *g->theta_at_setup = common::SimClock::seconds(ticks_) / g->tper;
+    return structure::Phase::transient;
+  }
+  void write_restart(const std::string& file) override {
+    common::RestartData d;
+    const std::size_t nv = static_cast<std::size_t>(g->mt) * g->nk;
+    d.reals["vold"].assign(g->vold, g->vold + nv);
+    d.reals["veold"].assign(g->veold, g->veold + nv);
+    d.reals["accold"].assign(g->accold, g->accold + nv);
+    d.reals["sti"].assign(g->sti, g->sti + 6ull * g->mi0 * g->ne);
+    if (g->nstate > 0) d.reals["xstate"].assign(g->xstate, g->xstate + static_cast<std::size_t>(g->nstate) * g->mi0 * g->ne);
+    d.integers["clock"] = {ticks_};
+    d.texts["program"] = "wavestrike-ccx";
+    d.texts["deck"] = g->cfg.deck;
+    d.write(file);
+  }
+
+  /// fe/interface.csv: t, then the position of every interface node (node-major, dim values each), at
+  /// the case's output times (the probes of this back end: an analysis picks its nodes by id).
+  void start() override {
+    history_.open(ctx_.out_dir + "/interface.csv");
+    history_ << "t";
+    const char* axis = "xyz";
+    for (std::size_t k = 0; k + 1 < g->group.size(); ++k)
+      for (int d = 0; d < g->cfg.dim; ++d) history_ << "," << g->nodes[g->group[k]] << "_" << axis[d];
+    history_ << "\n";
+    output_row();
+  }
+  void output(const structure::Window& w) override {
+    (void)w;
+    output_row();
+  }
+
+  nlohmann::json summary() override {
+    nlohmann::json s;
+    s["program"] = "wavestrike-ccx";
+    s["status"] = "ok";
+    s["deck"] = g->cfg.deck;
+    s["interface"] = g->cfg.interface;
+    s["interface_nodes"] = g->group.size() - 1;
+    s["ccx_increments"] = g->increments;
+    s["ccx_stable_increment"] = g->stable_dt;
+    s["ccx_wall_s"] = g->ccx_wall_s;
+    s["ccx_wall_s_per_increment"] = g->increments > 0 ? g->ccx_wall_s / static_cast<double>(g->increments) : 0.0;
+    s["integration"] = g->is_explicit ? "explicit" : "implicit";
+    return s;
+  }
+
+ private:
+  void output_row() {
+    std::vector<double> x, v;
+    interface_state(x, v);
+    history_ << fmt::format("{:.12g}", common::SimClock::seconds(ticks_));
+    for (double xi : x) history_ << fmt::format(",{:.12g}", xi);
+    history_ << "\n";
+    history_.flush();
+  }
+
+  std::ofstream history_;
+  structure::RunContext ctx_;
+  std::vector<std::string> argv_;
+  std::int64_t ticks_ = 0;
+};
+}  // namespace
+
+// ---- the hooks (ccx thread) ----
+
+extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, char* lakon, ITG* ne, char* set, ITG* nset,
+                                     ITG* istartset, ITG* iendset, ITG* ialset, ITG* nodeforc, ITG* ndirforc, ITG* nforc,
+                                     double* xforcact, double* vold, double* veold, double* accold, ITG* mi, double* tinc,
+                                     double* tper, double* theta, ITG* iexpl, double* sti, double* xstate, ITG* nstate_) {
+  if (!g) return;
+  std::unique_lock lock(g->m);
+  if (g->set_up) ccx_fail(lock, "a second *DYNAMIC step: wavestrike-ccx couples one step");
+  const int dim = g->cfg.dim;
+  const std::string& name = g->cfg.interface;
+  // The node set: CalculiX stores "NAMEN" (N: a node set), 81 characters; a member < 0 closes a
+  // GENERATE range (first, last, -increment).
+  int s = -1;
+  for (int i = 0; i < *nset; ++i) {
+    std::string n(set + 81 * i, 81);
+    n = n.substr(0, n.find_last_not_of(" \0", std::string::npos, 2) + 1);
+    if (n == name + "N") s = i;
+  }
+  if (s < 0) ccx_fail(lock, "the deck has no node set " + name);
+  std::vector<int> members;
+  for (int j = istartset[s] - 1; j < iendset[s]; ++j) {
+    if (ialset[j] > 0) members.push_back(ialset[j]);
+    else
+      for (int n = ialset[j - 2] - ialset[j]; n < ialset[j - 1]; n -= ialset[j]) members.push_back(n);
+  }
+  std::sort(members.begin(), members.end());
+  members.erase(std::unique(members.begin(), members.end()), members.end());
+  if (members.empty()) ccx_fail(lock, "the node set " + name + " is empty");
+  std::map<int, std::size_t> index;  // node -> member
+  for (std::size_t i = 0; i < members.size(); ++i) index[members[i]] = i;
+
+  // Tributary areas: a quarter of each C3D8 face whose four corners are on the set (2D: faces across z only).
+  static const int faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
+  std::vector<double> node_area(members.size(), 0.0);
+  for (int e = 0; e < *ne; ++e) {
+    if (ipkon[e] < 0 || std::strncmp(lakon + 8 * e, "C3D8", 4) != 0) continue;
+    const ITG* en = kon + ipkon[e];
+    for (const auto& f : faces) {
+      bool on = true;
+      for (int c : f) on = on && index.count(en[c]);
+      if (!on) continue;
+      const double* p[4];
+      for (int c = 0; c < 4; ++c) p[c] = co + 3 * (en[f[c]] - 1);
+      const double a = quad_area(p[0], p[1], p[2], p[3]);
+      if (dim == 2) {  // a face whose normal is along z is a face of the slab, not of the body
+        const double u[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+        const double v[3] = {p[3][0] - p[1][0], p[3][1] - p[1][1], p[3][2] - p[1][2]};
+        const double nz = u[0] * v[1] - u[1] * v[0];
+        if (std::abs(0.5 * nz) > 0.5 * a) continue;
+      }
+      for (int c : f) node_area[index[en[c]]] += 0.25 * a;
+    }
+  }
+  // Groups: 3D one node each; 2D the twins of equal (x, y) across the slab.
+  g->nodes.clear();
+  g->group = {0};
+  g->area.clear();
+  g->share.clear();
+  if (dim == 3) {
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      g->nodes.push_back(members[i]);
+      g->group.push_back(g->nodes.size());
+      g->area.push_back(node_area[i]);
+      g->share.push_back(1.0);
+    }
+  } else {
+    std::vector<std::size_t> order(members.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto xy = [&](std::size_t i, int d) { return co[3 * (members[i] - 1) + d]; };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return xy(a, 0) != xy(b, 0) ? xy(a, 0) < xy(b, 0) : xy(a, 1) != xy(b, 1) ? xy(a, 1) < xy(b, 1) : xy(a, 2) < xy(b, 2);
+    });
+    for (std::size_t k = 0; k < order.size();) {
+      std::size_t e = k;
+      double a = 0, zmin = xy(order[k], 2), zmax = zmin;
+      while (e < order.size() && xy(order[e], 0) == xy(order[k], 0) && xy(order[e], 1) == xy(order[k], 1)) {
+        g->nodes.push_back(members[order[e]]);
+        a += node_area[order[e]];
+        zmin = std::min(zmin, xy(order[e], 2));
+        zmax = std::max(zmax, xy(order[e], 2));
+        ++e;
+      }
+      const double thickness = zmax - zmin;
+      if (!(thickness > 0))
+        ccx_fail(lock, fmt::format("2D: interface node {} has no twin across the slab (the set holds both faces' nodes)",
+                                   members[order[k]]));
+      g->group.push_back(g->nodes.size());
+      g->area.push_back(a / thickness);
+      g->share.push_back(thickness / static_cast<double>(e - k));
+      k = e;
+    }
+  }
+  for (std::size_t k = 0; k + 1 < g->group.size(); ++k)
+    if (!(g->area[k] > 0))
+      ccx_fail(lock, fmt::format("interface node {} lies on no C3D8 face of the set {} (its tributary area comes from "
+                                 "C3D8/C3D8R/C3D8I faces)", g->nodes[g->group[k]], name));
+  // The *CLOAD entries the forces go into.
+  g->entry.assign(g->nodes.size(), {-1, -1, -1});
+  std::map<int, std::size_t> member_of;
+  for (std::size_t i = 0; i < g->nodes.size(); ++i) member_of[g->nodes[i]] = i;
+  g->spare_entries.clear();
+  for (int k = 0; k < *nforc; ++k) {
+    const auto it = member_of.find(nodeforc[2 * k]);
+    const int d = ndirforc[k] - 1;
+    if (it == member_of.end() || d < 0 || d > 2) continue;
+    if (g->entry[it->second][d] < 0) g->entry[it->second][d] = k;
+    else g->spare_entries.push_back(k);
+  }
+  for (std::size_t i = 0; i < g->nodes.size(); ++i)
+    for (int d = 0; d < dim; ++d)
+      if (g->entry[i][d] < 0)
+        ccx_fail(lock, fmt::format("interface node {} has no *CLOAD in direction {} (the deck needs *CLOAD of 0 on {} "
+                                   "in directions 1 to {})", g->nodes[i], d + 1, name, dim));
+  g->force.assign(3 * g->nodes.size(), 0.0);
+  g->stable_dt = *tinc;
+  g->tper = *tper;
+  g->mt = mi[1] + 1;
+  g->nk = *nk;
+  g->ne = *ne;
+  g->mi0 = mi[0];
+  g->nstate = *nstate_;
+  g->is_explicit = *iexpl > 1;
+  g->co = co, g->vold = vold, g->veold = veold, g->accold = accold, g->sti = sti, g->xstate = xstate;
+  g->theta_at_setup = theta;
+  g->set_up = true;
+  hand_to_runner(lock);  // handshake, restart, the first window
+  wavestrike_ccx_forces(xforcact);
+}
+
+extern "C" void wavestrike_ccx_increment_start(double* theta, double* dtheta, double* tper, ITG* icutb, ITG* iexpl) {
+  if (!g || !g->set_up) return;
+  std::unique_lock lock(g->m);
+  if (g->next_sub >= g->sub_end.size()) ccx_fail(lock, "an increment past the window (internal)");
+  const double remaining = g->sub_end[g->next_sub] / *tper - *theta;
+  if (!(remaining > 0)) ccx_fail(lock, fmt::format("the step clock {} s is past the sub-step end {} s", *theta * *tper,
+                                                   g->sub_end[g->next_sub]));
+  // Explicit: exactly one increment per sub-step (the coupler keeps sub-steps within ccx's stable step).
+  // Implicit: ccx's own increment (a cut-back when icutb > 0), bounded by the sub-step end.
+  if (!g->resume_accold.empty()) {
+    std::copy(g->resume_accold.begin(), g->resume_accold.end(), g->accold);
+    g->resume_accold.clear();
+  }
+  g->ends_sub_step = *iexpl > 1 || *dtheta >= remaining * (1 - 1e-12);
+  if (g->ends_sub_step) *dtheta = remaining;
+  (void)icutb;
+}
+
+extern "C" void wavestrike_ccx_forces(double* xforcact) {
+  if (!g || !g->set_up) return;
+  for (std::size_t i = 0; i < g->nodes.size(); ++i)
+    for (int d = 0; d < 3; ++d)
+      if (g->entry[i][d] >= 0) xforcact[g->entry[i][d]] = g->force[3 * i + d];
+  for (int k : g->spare_entries) xforcact[k] = 0.0;
+}
+
+extern "C" void wavestrike_ccx_increment_end(double* theta, double* vold, double* veold, double* accold, double* sti,
+                                             double* xstate, double* energy) {
+  if (!g || !g->set_up) return;
+  std::unique_lock lock(g->m);
+  g->vold = vold, g->veold = veold, g->accold = accold, g->sti = sti, g->xstate = xstate, g->energy = energy;
+  ++g->increments;
+  if (!g->ends_sub_step) return;
+  *theta = g->sub_end[g->next_sub] / g->tper;  // the sub-step end itself (the sum of increments rounds)
+  if (++g->next_sub == g->sub_end.size()) hand_to_runner(lock);
+}
+
+extern "C" void wavestrike_ccx_step_end(double* theta) {
+  if (!g || !g->set_up) return;
+  std::unique_lock lock(g->m);
+  ccx_fail(lock, fmt::format("the deck's *DYNAMIC step (period {:.6g} s) ended at t = {:.6g} s, before the coupled run's "
+                             "end: give it a period of at least time.end", g->tper, *theta * g->tper));
+}
+
+int main(int argc, char** argv) {
+  structure::BackendProgram program;
+  program.name = "wavestrike-ccx";
+  program.check = [](const std::string& case_file) {
+    const CcxCase c = CcxCase::load(case_file);
+    return fmt::format("CalculiX ccx 2.20 ({}D): deck {}, interface node set {}", c.dim, c.deck, c.interface);
+  };
+  program.make = [](const structure::RunContext& ctx) -> std::unique_ptr<structure::Backend> {
+    return std::make_unique<CcxBackend>(CcxCase::load(ctx.case_file), ctx);
+  };
+  return structure::run_backend(argc, argv, program);
+}

@@ -1,0 +1,36 @@
+/* The coupling hooks that the project's patch (nonlingeo.patch) puts into CalculiX 2.20's nonlinear
+   dynamic loop (nonlingeo.c); implemented by wavestrike-ccx (ccx_backend.cpp), which runs ccx's main on
+   a thread of its own and hands control between it and the structure back-end runner at each hook.
+   ITG is CalculiX's integer (int without -DINTSIZE64, the Debian build). Arrays are CalculiX's own:
+   node n (1-based) has co[3(n-1)+j]; vold/veold/accold[mt(n-1)+1+j] with mt = mi[1]+1 (slot 0: temperature). */
+#ifndef WAVESTRIKE_CCX_HOOKS_H
+#define WAVESTRIKE_CCX_HOOKS_H
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Before the step's initial acceleration (and the first mass matrix): finds the interface node set,
+   maps it onto the deck's *CLOAD entries, publishes the interface and the stable increment *tinc (ccx's
+   Courant estimate in explicit dynamics), then waits for the first window and writes its forces into
+   xforcact. A restart read by the runner sets vold, veold, accold, sti, xstate and *theta here. */
+void wavestrike_ccx_setup(double *co, ITG *nk, ITG *kon, ITG *ipkon, char *lakon, ITG *ne, char *set,
+                          ITG *nset, ITG *istartset, ITG *iendset, ITG *ialset, ITG *nodeforc, ITG *ndirforc,
+                          ITG *nforc, double *xforcact, double *vold, double *veold, double *accold, ITG *mi,
+                          double *tinc, double *tper, double *theta, ITG *iexpl, double *sti, double *xstate,
+                          ITG *nstate_);
+/* Start of an increment (each attempt): bounds dtheta by the next sub-step end of the window (explicit:
+   sets it to exactly that end). icutb > 0: ccx repeats a cut-back increment (implicit only). */
+void wavestrike_ccx_increment_start(double *theta, double *dtheta, double *tper, ITG *icutb, ITG *iexpl);
+/* After the loads of the increment's end are evaluated (tempload): the held interface forces. */
+void wavestrike_ccx_forces(double *xforcact);
+/* End of a converged increment: records the state; at the window's end hands control to the runner and
+   waits for the next window. */
+void wavestrike_ccx_increment_end(double *theta, double *vold, double *veold, double *accold, double *sti,
+                                  double *xstate, double *energy);
+/* After the increment loop: the step (its *DYNAMIC period) is over. */
+void wavestrike_ccx_step_end(double *theta);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
