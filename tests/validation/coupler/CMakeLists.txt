@@ -122,3 +122,14 @@ add_test(NAME coupled_plate_hydrostatic_3d_contact_force
           --relative-tolerance 0.01 --no-run --expect-miss)
 set_tests_properties(coupled_plate_hydrostatic_3d_contact_force PROPERTIES LABELS validation_long TIMEOUT 60
   FIXTURES_REQUIRED plate_hydrostatic_3d)
+
+# Issue 14: the Antoci et al. (2007) gate with the structure in CalculiX (wavestrike-ccx, a plane-strain
+# slab of C3D8): the same targets as coupled_elastic_gate_2d (tip_ux_peak in 38-50 mm, RMS error <= 12 mm
+# against the experiment's CSV beside the case), recomputed by the case's check.py from fe/interface.csv.
+# About 18 min of wall on the loaded 2-core machine (100 000 ccx increments): validation_long.
+if(TARGET wavestrike-ccx)
+  set(gate_ccx_out ${CMAKE_CURRENT_BINARY_DIR}/runs/elastic_gate_ccx_2d)
+  add_test(NAME coupled_elastic_gate_ccx_2d
+    COMMAND sh -c "rm -rf '${gate_ccx_out}' && '$<TARGET_FILE:wavestrike>' run '${PROJECT_SOURCE_DIR}/cases/elastic_gate_ccx_2d/case.yaml' --out '${gate_ccx_out}' --timeout 5000 && /usr/bin/python3 '${PROJECT_SOURCE_DIR}/cases/elastic_gate_ccx_2d/check.py' '${gate_ccx_out}'")
+  set_tests_properties(coupled_elastic_gate_ccx_2d PROPERTIES LABELS validation_long TIMEOUT 5400 RUN_SERIAL TRUE)
+endif()
