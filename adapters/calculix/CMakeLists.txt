@@ -6,7 +6,6 @@
 set(WAVESTRIKE_CCX_SOURCE_DIR "/opt/wavestrike/third_party/calculix-ccx-2.20" CACHE PATH
     "Debian's calculix-ccx 2.20 source package, unpacked (apt-get source calculix-ccx)")
 option(WAVESTRIKE_CALCULIX "Build the CalculiX back end wavestrike-ccx when its source is there" ON)
-set(WAVESTRIKE_CCX_BUILT OFF CACHE INTERNAL "wavestrike-ccx is built")
 if(NOT WAVESTRIKE_CALCULIX)
   message(STATUS "wavestrike: CalculiX back end skipped: WAVESTRIKE_CALCULIX is OFF")
   return()
@@ -57,4 +56,3 @@ target_link_libraries(wavestrike-ccx PRIVATE wavestrike::structure wavestrike::c
 if(OpenMP_C_FOUND)
   target_link_libraries(wavestrike-ccx PRIVATE OpenMP::OpenMP_C)
 endif()
-set(WAVESTRIKE_CCX_BUILT ON CACHE INTERNAL "wavestrike-ccx is built")
