@@ -10,7 +10,7 @@ fluid:
   density: 1000
   sound_speed: 20          # 10 sqrt(g (h + H)): Mach 0.1 at the shallow-water speed
   gravity: [0, -9.81]
-  artificial_viscosity: 0.01   # half the default: nu = alpha h c0 / 8 = 1e-3 m^2/s at dp 0.02 (README.md)
+  artificial_viscosity: 0.005  # a quarter of the default: Lamb's viscous decay over 1 -> 4 L at the 5 % target (README.md)
 numerics:
   particle_spacing: 0.01   # H/dp = 6
   kernel: wendland_c2

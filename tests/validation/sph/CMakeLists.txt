@@ -47,10 +47,10 @@ foreach(variant case h_1.3dp)
 endforeach()
 set_tests_properties(sph.validation.StandingWave2D.h_1.3dp.period PROPERTIES
                      PASS_REGULAR_EXPRESSION "check period_error: [^\n]*: FAIL")
-# Regular waves in a flume (cases/wave_flume_2d, issue 13) at H/dp = 3, h = 2 dp, alpha = 0.01: one run, then
+# Regular waves in a flume (cases/wave_flume_2d, issue 13) at H/dp = 3, h = 2 dp, alpha = 0.005: one run, then
 # the figures of scripts/wave_flume_analysis.py against the issue's thresholds (FORMULAS.md 7.2's recommended
 # pass). Period within 1 %, reflection below 10 %, wavelength within 2 % and the height decay below 5 % over
-# three wavelengths are met; the height within 5 % at 2-4 L is missed (-11.8 %: the README's table) and is
+# three wavelengths are met; the height within 5 % at 2-4 L is missed (-7.2 %: the README's table) and is
 # the expected failure, matched on the script's own FAIL line (a crash of the analysis does not count).
 set(wave_flume_out ${CMAKE_CURRENT_BINARY_DIR}/wave_flume_2d_dp_0.02)
 add_test(NAME sph.validation.WaveFlume2D.run
