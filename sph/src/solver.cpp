@@ -1,7 +1,8 @@
 #include "wavestrike/sph/solver.hpp"
 
-#include <immintrin.h>
-#include <omp.h>
+#include "wavestrike/sph/execution.hpp"
+#include "wavestrike/sph/neighbour_gather.hpp"
+#include "wavestrike/sph/physics/pair_terms.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -216,15 +217,13 @@ void Solver<D>::update_walls(Real t) {
     vel[m] = to_vec<D>(c_.motions[m].velocity_at(t));
     acc[m] = to_vec<D>(c_.motions[m].acceleration_at(t));
   }
-  const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p_.is_fluid(i) || p_.motion[i] == 0 || p_.motion[i] == kInterfaceMotion) continue;
+  execution::particle_for(execution::openmp_static, p_.size(), [&](std::size_t i) WAVESTRIKE_PARTICLE_BODY {
+    if (p_.is_fluid(i) || p_.motion[i] == 0 || p_.motion[i] == kInterfaceMotion) return;
     const int m = p_.motion[i];
     p_.x[i] = p_.x0[i] + disp[m];
     p_.v[i] = vel[m];
     p_.a[i] = acc[m];
-  }
+  });
 }
 
 template <int D>
@@ -237,19 +236,18 @@ void Solver<D>::compute_rates() {
   }
   p_over_rho2_.resize(n);
   volume_of_.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  // The interaction view and the equation of state of the fluid.
+  execution::particle_for(execution::openmp_static, n, [&](std::size_t i) WAVESTRIKE_PARTICLE_BODY {
     for (int d = 0; d < D; ++d) {
       pos_[d][i] = p_.x[i][d];
       vel_[d][i] = p_.v[i][d];
     }
-    if (!p_.is_fluid(i)) continue;
+    if (!p_.is_fluid(i)) return;
     p_.p[i] = eos_.pressure(p_.rho[i]);
     p_over_rho2_[i] = p_.p[i] / (p_.rho[i] * p_.rho[i]);
     volume_of_[i] = p_.mass[i] / p_.rho[i];
-  }
-  const int threads = omp_get_max_threads();
-  if (static_cast<int>(neighbour_buffer_.size()) < threads) neighbour_buffer_.resize(threads);
+  });
+  neighbours_.ensure_slots(execution::max_slots());
   with_kernel<D>(c_.kernel, h_, [&](const auto& k) {
     wall_pressure_pass(k);
     fluid_rate_pass(k);
@@ -269,7 +267,7 @@ void Solver<D>::contact_pass(const K& kernel) {
   const Real support2 = kernel.support() * kernel.support();
   const Real n = c_.contact.exponent;
   const Real w_ref = kernel.value(c_.contact.dp_avg);
-  const Real scale = c_.contact.stiffness * n / std::pow(w_ref, n);
+  const physics::ContactPotential potential{c_.contact.stiffness * n / std::pow(w_ref, n), n};
   for (std::size_t j = 0; j < nodes.size(); ++j) {
     const Vec<D> xj = nodes.x[j];
     if (!cells_.inside(xj)) continue;  // no fluid can be within 2h of a node outside the domain
@@ -282,7 +280,7 @@ void Solver<D>::contact_pass(const K& kernel) {
         const Real r = std::sqrt(r2);
         const Real w = kernel.value(r);
         // -grad_i W = -F dx points away from the node (F < 0).
-        const Vec<D> fi = (-volume_of_[i] * nodes.volume[j] * scale * std::pow(w, n - 1) * kernel.grad_factor(r)) * dx;
+        const Vec<D> fi = potential(volume_of_[i], nodes.volume[j], w, kernel.grad_factor(r)) * dx;
         const Vec<D> da = fi / p_.mass[i];
         p_.a[i] += da;
         contact_added_.emplace_back(i, da);
@@ -379,66 +377,15 @@ void Solver<D>::update_boundary_particles() {
 template <int D>
 void Solver<D>::predict_boundary_particles(Real dt) {
   const std::size_t nb = layout_.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < nb; ++k) {
+  execution::particle_for(execution::openmp_static, nb, [&](std::size_t k) WAVESTRIKE_PARTICLE_BODY {
     const std::size_t i = boundary_index_[k];
     p_.x[i] += dt * p_.v[i] + 0.5 * dt * dt * p_.a[i];
     p_.v[i] += dt * p_.a[i];
-  }
+  });
 }
 
-namespace {
-/// Candidates of `ranges` within the support of particle i (given as xi), excluding i itself, written
-/// to buf in index order. Returns the count. The 2h test mispredicts too often to be a branch: the
-/// scalar form appends branch-free, and with AVX-512 eight candidates are tested and compressed at once
-/// (register compress then a plain store: the memory form of vpcompressd is microcoded on some cores).
-/// Both forms give the same list.
-template <int D, std::size_t R>
-std::size_t gather_neighbours(const std::array<std::pair<std::uint32_t, std::uint32_t>, R>& ranges,
-                              const std::array<const Real*, D>& X, const Real* xi, std::uint32_t self,
-                              Real support2, std::vector<std::uint32_t>& buf) {
-  std::size_t total = 0;
-  for (const auto& [b, e] : ranges) total += e - b;
-  if (buf.size() < total + 16) buf.resize(total + 64);
-  std::uint32_t* out = buf.data();
-  std::size_t cnt = 0;
-  for (const auto& [b, e] : ranges) {
-    std::uint32_t j = b;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-    const __m512d s2 = _mm512_set1_pd(support2);
-    __m512d xv[D];
-    for (int d = 0; d < D; ++d) xv[d] = _mm512_set1_pd(xi[d]);
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    for (; j + 8 <= e; j += 8) {
-      __m512d r2 = _mm512_setzero_pd();
-      for (int d = 0; d < D; ++d) {
-        const __m512d dx = _mm512_sub_pd(xv[d], _mm512_loadu_pd(X[d] + j));
-        r2 = _mm512_fmadd_pd(dx, dx, r2);
-      }
-      __mmask8 m = _mm512_cmp_pd_mask(r2, s2, _CMP_LT_OQ);
-      if (self >= j && self < j + 8) m = static_cast<__mmask8>(m & ~(1u << (self - j)));
-      const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), lane);
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + cnt), _mm256_maskz_compress_epi32(m, idx));
-      cnt += static_cast<std::size_t>(__builtin_popcount(m));
-    }
-#endif
-    for (; j < e; ++j) {
-      Real r2 = 0;
-      for (int d = 0; d < D; ++d) {
-        const Real dx = xi[d] - X[d][j];
-        r2 += dx * dx;
-      }
-      out[cnt] = j;
-      cnt += static_cast<std::size_t>((r2 < support2) & (j != self));
-    }
-  }
-  return cnt;
-}
-}  // namespace
-
-// Wall (dummy) particles take the pressure extrapolated from the fluid (Adami, Hu & Adams 2012, eq. 27):
-//   p_w = [ sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf ] / sum_f W_wf,   r_wf = x_w - x_f,
-// and the density of that pressure from the EOS; their mass is rho_w dp^D (a fixed volume).
+// Wall (dummy) particles take the pressure extrapolated from the fluid (physics::AdamiWallPressure), and
+// the density of that pressure from the EOS; their mass is rho_w dp^D (a fixed volume).
 template <int D>
 template <class K>
 void Solver<D>::wall_pressure_pass(const K& kernel) {
@@ -449,9 +396,12 @@ void Solver<D>::wall_pressure_pass(const K& kernel) {
   const Real* rho = p_.rho.data();
   const Real* pr = p_.p.data();
   const std::size_t nc = occupied.size();
+  // The pair passes keep the OpenMP loop in their own body (the policy of execution::openmp_dynamic): GCC 12
+  // does not vectorise an `omp simd` loop inside a lambda inlined into particle_for's parallel region
+  // (checked with -fopt-info-vec and the assembly: scalar pair loops, no gathers), and these loops are the step.
 #pragma omp parallel for schedule(dynamic, 16)
   for (std::size_t ci = 0; ci < nc; ++ci) {
-    std::vector<std::uint32_t>& buf = neighbour_buffer_[omp_get_thread_num()];
+    std::vector<std::uint32_t>& buf = neighbours_.slot(execution::thread_slot());
     const std::uint32_t c = occupied[ci];
     const auto ranges = cells_.neighbour_ranges(0, c);
     for (std::uint32_t i = cells_.begin(1, c); i < cells_.end(1, c); ++i) {
@@ -481,10 +431,9 @@ void Solver<D>::wall_pressure_pass(const K& kernel) {
         const Vec<D> ga = g_ - p_.a[i];
         Real hydro = ga[0] * srx + ga[1] * sry;
         if constexpr (D == 3) hydro += ga[D - 1] * srz;
-        if (sum_w > 0) pw = (sum_pw + hydro) / sum_w;
+        pw = physics::AdamiWallPressure::extrapolate(sum_w, sum_pw, hydro);
       }
-      // No suction from walls: a negative extrapolated pressure would glue particles to the wall.
-      pw = std::max<Real>(pw, 0.0);
+      pw = physics::AdamiWallPressure::clip(pw);
       p_.p[i] = pw;
       p_.rho[i] = pw > 0 ? eos_.density(pw) : c_.rho0;
       p_.mass[i] = p_.rho[i] * volume_;
@@ -494,6 +443,8 @@ void Solver<D>::wall_pressure_pass(const K& kernel) {
   }
 }
 
+// The rates of the fluid particles (solver.hpp): continuity, momentum with artificial viscosity, density
+// diffusion, gravity. Per occupied fluid cell, per particle: the fluid neighbours, then the wall ones.
 template <int D>
 template <class K>
 void Solver<D>::fluid_rate_pass(const K& kernel) {
@@ -509,17 +460,15 @@ void Solver<D>::fluid_rate_pass(const K& kernel) {
   const Real* pr2 = p_over_rho2_.data();
   const Real* vol = volume_of_.data();
   const Real eta2 = 0.01 * h_ * h_;
-  const Real visc_fluid = c_.alpha * h_ * c_.c0;            // Monaghan (1992): Pi = -alpha c h (v.r)/(rho (r^2+eta^2))
-  const Real visc_wall = visc_fluid * c_.wall_viscosity;   // fluid-wall pairs (0: free slip)
-  const Real diffusion = 2.0 * c_.delta * h_ * c_.c0;
-  // Hydrostatic density difference for the diffusion term, linearised: rho^H_ji = rho0 g.(x_j - x_i)/c0^2
-  // (Fourtakas et al. 2019), so that a fluid at rest in hydrostatic balance feels no diffusion.
-  Real gh[D];
+  const Real visc_fluid = c_.alpha * h_ * c_.c0;           // fluid-fluid pairs
+  const Real visc_wall = visc_fluid * c_.wall_viscosity;  // fluid-wall pairs (0: free slip)
+  const physics::DensityDiffusion diffusion{2.0 * c_.delta * h_ * c_.c0};
+  Real gh[D];  // rho0 g / c0^2: gh . dx = -rho^H_ji (physics::DensityDiffusion)
   for (int d = 0; d < D; ++d) gh[d] = g_[d] * (c_.rho0 / (c_.c0 * c_.c0));
   const std::size_t nc = occupied.size();
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16)  // as in wall_pressure_pass
   for (std::size_t ci = 0; ci < nc; ++ci) {
-    std::vector<std::uint32_t>& buf = neighbour_buffer_[omp_get_thread_num()];
+    std::vector<std::uint32_t>& buf = neighbours_.slot(execution::thread_slot());
     const std::uint32_t c = occupied[ci];
     const auto fluid_ranges = cells_.neighbour_ranges(0, c);
     const auto wall_ranges = cells_.neighbour_ranges(1, c);
@@ -537,7 +486,7 @@ void Solver<D>::fluid_rate_pass(const K& kernel) {
         const std::size_t cnt =
             gather_neighbours<D>(fluid ? fluid_ranges : wall_ranges, X, xi, i, support2, buf);
         const std::uint32_t* nb = buf.data();
-        const Real visc = fluid ? visc_fluid : visc_wall;
+        const physics::ArtificialViscosity visc{fluid ? visc_fluid : visc_wall, eta2};
         const Real diff_on = fluid ? 1.0 : 0.0;  // density diffusion between fluid particles only
 #pragma omp simd reduction(+ : ax, ay, az, drho, diff)
         for (std::size_t k = 0; k < cnt; ++k) {
@@ -550,20 +499,18 @@ void Solver<D>::fluid_rate_pass(const K& kernel) {
             gdx += gh[d] * dx[d];
           }
           const Real f = kernel.grad_factor_in_support(std::sqrt(r2));  // grad_i W_ij = f * dx
-          const Real pi_ij = vr < 0 ? -visc * vr / (0.5 * (rhoi + rho[j]) * (r2 + eta2)) : 0.0;
-          const Real coef = mass[j] * (pri + pr2[j] + pi_ij) * f;
+          const Real coef = physics::momentum(mass[j], pri, pr2[j], visc(vr, rhoi, rho[j], r2), f);
           ax -= coef * dx[0];
           ay -= coef * dx[1];
           if constexpr (D == 3) az -= coef * dx[D - 1];
-          drho += mass[j] * f * vr;
-          // (rho_j - rho_i - rho^H_ji) with rho^H_ji = gh . (x_j - x_i) = -gh . dx
-          diff += diff_on * (rho[j] - rhoi + gdx) * (-f) * vol[j];
+          drho += physics::continuity(mass[j], f, vr);
+          diff += physics::DensityDiffusion::pair(diff_on, rhoi, rho[j], gdx, f, vol[j]);
         }
       }
       p_.a[i][0] = ax + g_[0];
       p_.a[i][1] = ay + g_[1];
       if constexpr (D == 3) p_.a[i][D - 1] = az + g_[D - 1];
-      p_.drho[i] = drho + diffusion * diff;
+      p_.drho[i] = drho + diffusion.rate(diff);
     }
   }
 }
@@ -585,13 +532,11 @@ void Solver<D>::boundary_force_pass(const K& kernel) {
   const Real* rho = p_.rho.data();
   const Real* mass = p_.mass.data();
   const Real* pr2 = p_over_rho2_.data();
-  const Real eta2 = 0.01 * h_ * h_;
-  const Real visc = c_.alpha * h_ * c_.c0 * c_.wall_viscosity;
+  const physics::ArtificialViscosity visc{c_.alpha * h_ * c_.c0 * c_.wall_viscosity, 0.01 * h_ * h_};
   const std::size_t nb = layout_.size();
   body_force_.resize(nb);
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < nb; ++k) {
-    std::vector<std::uint32_t>& buf = neighbour_buffer_[omp_get_thread_num()];
+  execution::particle_for(execution::openmp_static, nb, [&](std::size_t k) WAVESTRIKE_PARTICLE_BODY {
+    std::vector<std::uint32_t>& buf = neighbours_.slot(execution::thread_slot());
     const std::uint32_t j = boundary_index_[k];
     Real xj[D], vj[D];
     Vec<D> x;
@@ -614,8 +559,7 @@ void Solver<D>::boundary_force_pass(const K& kernel) {
         vr += (V[d][i] - vj[d]) * dx[d];
       }
       const Real f = kernel.grad_factor_in_support(std::sqrt(r2));
-      const Real pi_ij = vr < 0 ? -visc * vr / (0.5 * (rho[i] + rhoj) * (r2 + eta2)) : 0.0;
-      const Real coef = mass[i] * mj * (pr2[i] + prj + pi_ij) * f;
+      const Real coef = physics::momentum(mass[i] * mj, pr2[i], prj, visc(vr, rho[i], rhoj, r2), f);
       fx += coef * dx[0];
       fy += coef * dx[1];
       if constexpr (D == 3) fz += coef * dx[D - 1];
@@ -625,7 +569,7 @@ void Solver<D>::boundary_force_pass(const K& kernel) {
     fj[1] = fy;
     if constexpr (D == 3) fj[D - 1] = fz;
     body_force_[k] = fj;
-  }
+  });
 }
 
 template <int D>
@@ -771,9 +715,7 @@ template <int D>
 std::size_t Solver<D>::bytes() const {
   std::size_t view = (p_over_rho2_.capacity() + volume_of_.capacity()) * sizeof(Real);
   for (int d = 0; d < D; ++d) view += (pos_[d].capacity() + vel_[d].capacity()) * sizeof(Real);
-  std::size_t buffers = 0;
-  for (const auto& b : neighbour_buffer_) buffers += b.capacity() * 4;
-  return p_.bytes() + cells_.bytes() + order_.capacity() * 4 + view + buffers + scratch_.capacity();
+  return p_.bytes() + cells_.bytes() + order_.capacity() * 4 + view + neighbours_.bytes() + scratch_.capacity();
 }
 
 template ParticleSet<2> build_particles<2>(const SphCase&);

@@ -30,6 +30,7 @@
 #include "wavestrike/sph/cell_list.hpp"
 #include "wavestrike/sph/contact.hpp"
 #include "wavestrike/sph/equation_of_state.hpp"
+#include "wavestrike/sph/neighbours.hpp"
 #include "wavestrike/sph/particles.hpp"
 
 namespace wavestrike::sph {
@@ -152,8 +153,8 @@ class Solver {
   // pair loops read unit-stride arrays and vectorise), p/rho^2 and the volume m/rho of every particle.
   std::array<std::vector<Real>, D> pos_, vel_;
   std::vector<Real> p_over_rho2_, volume_of_;
-  // Per-thread neighbour buffers (candidates that passed the 2h test), grown as needed, never shrunk.
-  std::vector<std::vector<std::uint32_t>> neighbour_buffer_;
+  // Per-thread neighbour lists (candidates that passed the 2h test), grown as needed, never shrunk.
+  NeighbourBuffers neighbours_;
   std::vector<char> scratch_;
   std::vector<Vec<D>> motion_disp_, motion_vel_, motion_acc_;
   Vec<D> g_;
