@@ -2,6 +2,7 @@
 add_executable(test_sph_unit
   test_kernels.cpp
   test_cell_list.cpp
+  test_neighbour_gather.cpp
   test_equation_of_state.cpp
   test_solver_conservation.cpp
   test_contact.cpp
