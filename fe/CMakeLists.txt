@@ -1,5 +1,6 @@
 # fe/: the explicit finite element library (wavestrike::fe) and the wavestrike-fe program.
 add_library(wavestrike_fe
+  src/contact/seabed.cpp
   src/io/case_loader.cpp
   src/io/gmsh.cpp
   src/io/history.cpp

@@ -2,10 +2,12 @@
 // slaved surface nodes, boundary conditions, loads, springs and the contact interface.
 
 #include <array>
+#include <algorithm>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <numbers>
 
 #include "wavestrike/common/case_file.hpp"
@@ -577,6 +579,10 @@ Model<D> build_model(const CaseSpec& spec) {
           place(0.5 * (lo + hi));
         }
       }
+      // A mooring line's sag must not start under the seabed: those nodes are lifted onto it (the elements
+      // there start slack and the relaxation lays them down taut).
+      if (!beam && spec.seabed.enabled)
+        for (int k = 1; k < ne; ++k) where[k][D - 1] = std::max(where[k][D - 1], Real(spec.seabed.level));
       for (int k = 0; k <= ne; ++k) {
         const V pt = where[k];
         int id = (k == 0 || k == ne) ? find_existing(pt) : -1;
@@ -592,12 +598,18 @@ Model<D> build_model(const CaseSpec& spec) {
     }
     if (!beam) {
       const Real rho_a = mat.density * p.area;
+      typename Model<D>::CableLine line;
+      line.part = part_id;
       for (std::size_t k = 0; k < segs.size(); ++k) {
         const int n0 = ids[segs[k][0]], n1 = ids[segs[k][1]];
+        if (line.nodes.empty()) line.nodes.push_back(n0);
+        line.nodes.push_back(n1);
+        line.elements.push_back(static_cast<int>(m.trusses.size()));
         m.trusses.add(n0, n1, rest[k], mat.youngs_modulus * p.area, rho_a, p.tension_only, p.axial_damping, part_id);
         m.mass[n0] += 0.5 * rho_a * rest[k];
         m.mass[n1] += 0.5 * rho_a * rest[k];
       }
+      m.cables.push_back(std::move(line));
     } else if constexpr (D == 2) {
       int mat_id;
       auto it = beam_material.find(p.material);
@@ -706,6 +718,35 @@ Model<D> build_model(const CaseSpec& spec) {
   for (const auto& a : adj) {
     m.adjacency.insert(m.adjacency.end(), a.begin(), a.end());
     m.adjacency_start.push_back(static_cast<int>(m.adjacency.size()));
+  }
+  // The seabed acts on the free nodes of the cables. Its penalty stiffness follows each node's fastest
+  // truss: k = ratio m (2 / dt_e)^2 with dt_e = L0 / c the element's critical step (seabed.hpp).
+  if (spec.seabed.enabled) {
+    auto& sb = m.seabed;
+    sb.enabled = true;
+    sb.level = spec.seabed.level;
+    sb.friction = spec.seabed.friction;
+    sb.stiffness_ratio = spec.seabed.stiffness_ratio;
+    sb.damping_ratio = spec.seabed.damping_ratio;
+    std::vector<Real> dt_min(m.nodes(), std::numeric_limits<Real>::infinity());
+    for (std::size_t e = 0; e < m.trusses.size(); ++e)
+      for (int end = 0; end < 2; ++end) {
+        const int n = m.trusses.nodes[e][end];
+        dt_min[n] = std::min(dt_min[n], m.trusses.rest_length[e] / m.trusses.wave_speed[e]);
+      }
+    for (std::size_t n = 0; n < m.nodes(); ++n) {
+      if (m.body[n] >= 0 || !std::isfinite(dt_min[n]) || m.part_kind[m.node_part[n]] != static_cast<int>(PartSpec::Kind::cable))
+        continue;
+      const Real k = sb.stiffness_ratio * m.mass[n] * 4 / (dt_min[n] * dt_min[n]);
+      sb.nodes.push_back(static_cast<int>(n));
+      sb.stiffness.push_back(k);
+      sb.damping.push_back(2 * sb.damping_ratio * std::sqrt(k * m.mass[n]));
+    }
+    const std::size_t nc = sb.nodes.size();
+    sb.normal_force.assign(nc, 0.0);
+    sb.dissipative.assign(nc, V::Zero());
+    sb.x_last.assign(nc, V::Zero());
+    sb.started.assign(nc, 0);
   }
   return m;
 }

@@ -103,6 +103,7 @@ void Solver<D>::reset_energy_baseline() {
     plastic += model_.beams.plastic_work[i];
   }
   for (const auto& s : model_.springs) internal += s.energy;
+  internal += model_.seabed.energy;
   e.kinetic = ke_half_;
   e.internal = internal;
   e.plastic = plastic;
@@ -113,6 +114,7 @@ void Solver<D>::reset_energy_baseline() {
   damper_baseline_ = 0;
   for (const auto& s : model_.springs) damper_baseline_ += s.damper_work;
   for (std::size_t i = 0; i < model_.trusses.size(); ++i) damper_baseline_ += model_.trusses.damper_work[i];
+  damper_baseline_ += model_.seabed.dissipated;
 }
 
 template <int D>
@@ -198,6 +200,9 @@ void Solver<D>::compute_forces(double t) {
     m.f_int[s.a] -= f;
     if (s.b >= 0) m.f_int[s.b] += f;
   }
+  // The seabed under the mooring lines (penalty, booked as an internal force like the springs). The step
+  // about to be taken is the last one (the stable step changes slowly); 0 at a start: no friction then.
+  m.seabed.compute(m.x, m.v, m.mass, dt_prev_, m.f_int);
   for (const auto& l : m.loads) {
     if ((l.phase == 1 && phase_ != Phase::relaxation) || (l.phase == 2 && phase_ == Phase::relaxation)) continue;
     const Real scale = l.curve >= 0 ? m.curves[l.curve].at(t) : 1.0;
@@ -260,6 +265,14 @@ void Solver<D>::update_stable_step() {
       elem = static_cast<int>(i);
       kind = "spring";
     }
+  }
+  if (m.seabed.enabled && kind == "truss") {
+    // a seabed node adds its penalty spring k = ratio m (2/dt_e)^2 to its fastest truss mode: omega^2 grows by
+    // (1 + ratio), and its dashpot (ratio zeta_s of the critical at that frequency) shortens the step as a
+    // damped oscillator's does, (2/omega)(sqrt(1 + z^2) - z)
+    const Real r = m.seabed.stiffness_ratio;
+    const Real z = m.seabed.damping_ratio * std::sqrt(r / (1 + r));
+    dt *= (std::sqrt(1 + z * z) - z) / std::sqrt(1 + r);
   }
   dt *= spec_.safety_factor;
   if (spec_.max_step && *spec_.max_step < dt) {
@@ -513,6 +526,8 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     damper += s.damper_work;
   }
   for (std::size_t i = 0; i < m.trusses.size(); ++i) damper += m.trusses.damper_work[i];
+  internal += m.seabed.energy;
+  damper += m.seabed.dissipated;
   // KE^n = 1/2 v^{n-1/2} M v^{n+1/2}: with U(x^n) this is the energy the central difference conserves
   // exactly for a linear system (the modified energy of the Stormer-Verlet scheme), so the balance measures
   // the elements' and loads' errors rather than the O(dt^2) oscillation of 1/2 M v^2.
@@ -754,6 +769,16 @@ void Solver<D>::write_restart(const std::string& path) const {
     for (int k = 0; k < D; ++k) o.push_back(s.damper_vec[k]);
     for (int k = 0; k < D; ++k) o.push_back(s.delta[k]);
   }
+  if (m.seabed.enabled) {
+    auto& o = d.reals["seabed"];
+    o = {m.seabed.energy, m.seabed.dissipated};
+    for (std::size_t i = 0; i < m.seabed.nodes.size(); ++i) {
+      o.push_back(m.seabed.normal_force[i]);
+      o.push_back(m.seabed.started[i]);
+      for (int k = 0; k < D; ++k) o.push_back(m.seabed.dissipative[i][k]);
+      for (int k = 0; k < D; ++k) o.push_back(m.seabed.x_last[i][k]);
+    }
+  }
   d.write(path);
 }
 
@@ -860,6 +885,19 @@ void Solver<D>::read_restart(const std::string& path) {
     for (int k = 0; k < D; ++k) s.elastic_vec[k] = sp.at(i++);
     for (int k = 0; k < D; ++k) s.damper_vec[k] = sp.at(i++);
     for (int k = 0; k < D; ++k) s.delta[k] = sp.at(i++);
+  }
+  if (m.seabed.enabled) {
+    const auto& o = d.real_array("seabed");
+    if (o.size() != 2 + m.seabed.nodes.size() * (2 + 2 * D)) fail("seabed state has the wrong size");
+    m.seabed.energy = o[0];
+    m.seabed.dissipated = o[1];
+    i = 2;
+    for (std::size_t j = 0; j < m.seabed.nodes.size(); ++j) {
+      m.seabed.normal_force[j] = o[i++];
+      m.seabed.started[j] = o[i++] != 0;
+      for (int k = 0; k < D; ++k) m.seabed.dissipative[j][k] = o[i++];
+      for (int k = 0; k < D; ++k) m.seabed.x_last[j][k] = o[i++];
+    }
   }
   update_slaved_nodes();
   update_stable_step();

@@ -433,8 +433,8 @@ PartSpec part(const CaseNode& n, int dim) {
 ProbeSpec probe(const CaseNode& n, int dim) {
   ProbeSpec p;
   p.name = n.text("name");
-  const int count = int(n.has("node")) + int(n.has("body")) + int(n.has("energy"));
-  if (count != 1) n.fail_here("give exactly one of 'node' (a selector with 'at'), 'body' or 'energy'");
+  const int count = int(n.has("node")) + int(n.has("body")) + int(n.has("energy")) + int(n.has("cable"));
+  if (count != 1) n.fail_here("give exactly one of 'node' (a selector with 'at'), 'body', 'energy' or 'cable'");
   std::vector<std::string> comps = dim == 2 ? std::vector<std::string>{"x", "y", "magnitude"}
                                             : std::vector<std::string>{"x", "y", "z", "magnitude"};
   if (n.has("node")) {
@@ -451,6 +451,18 @@ ProbeSpec probe(const CaseNode& n, int dim) {
     p.body = n.text("body");
     p.quantity = n.choice("quantity", {"position", "velocity", "angle", "angular_velocity", "angular_momentum",
                                         "interface_force", "interface_moment"});
+  } else if (n.has("cable")) {
+    // a mooring line: the tension at one end (the force the line exerts on its fairlead or anchor), or the
+    // touchdown point (the last node on the seabed, counted from the `from` end)
+    p.kind = ProbeSpec::Kind::cable;
+    p.cable = n.text("cable");
+    p.quantity = n.choice("quantity", {"tension", "touchdown"});
+    if (p.quantity == "tension") {
+      n.allow_keys({"name", "cable", "quantity", "end", "component"});
+      p.end = n.choice("end", {"from", "to"});
+    } else {
+      n.allow_keys({"name", "cable", "quantity", "component"});
+    }
   } else {
     n.allow_keys({"name", "energy"});
     p.kind = ProbeSpec::Kind::energy;
@@ -551,8 +563,8 @@ MetricSpec metric(const CaseNode& n) {
 // `embedded`: the `structure:` section of a coupled case, which also names its back end.
 CaseSpec parse(const CaseNode& root, bool embedded = false) {
   std::vector<std::string> keys{"case", "description", "dimension", "time", "gravity", "relaxation", "curves",
-                                "materials", "parts", "boundary", "loads", "lumped_masses", "springs", "probes",
-                                "metrics", "plots", "output"};
+                                "materials", "parts", "boundary", "loads", "lumped_masses", "springs", "seabed",
+                                "probes", "metrics", "plots", "output"};
   if (embedded) keys.push_back("backend");
   root.allow_keys(keys);
   CaseSpec c;
@@ -709,6 +721,18 @@ CaseSpec parse(const CaseNode& root, bool embedded = false) {
       c.springs.push_back(s);
     }
   }
+  if (auto sb = root.optional_map("seabed")) {
+    // a flat seabed under the cable parts (mooring lines); `level` along the up axis (y in 2D, z in 3D)
+    sb->allow_keys({"level", "friction", "stiffness_ratio", "damping_ratio"});
+    c.seabed.enabled = true;
+    c.seabed.level = sb->real("level");
+    c.seabed.friction = sb->real_or("friction", 0.0, Bounds::non_negative());
+    c.seabed.stiffness_ratio = sb->real_or("stiffness_ratio", 0.1, {0.0, 0.5, true, false});
+    c.seabed.damping_ratio = sb->real_or("damping_ratio", 0.2, Bounds::closed(0.0, 1.0));
+    bool cable = false;
+    for (const auto& part : c.parts) cable = cable || part.kind == PartSpec::Kind::cable;
+    if (!cable) sb->fail_here("a seabed acts on cable parts, and the case has none");
+  }
   std::set<std::string> probe_names;
   if (root.has("probes")) {
     for (const auto& pn : root.sequence("probes")) {
@@ -718,6 +742,13 @@ CaseSpec parse(const CaseNode& root, bool embedded = false) {
         bool ok = false;
         for (const auto& part : c.parts) ok = ok || (part.name == p.body && part.kind == PartSpec::Kind::rigid);
         if (!ok) pn.fail("body", "no rigid part named '" + p.body + "'");
+      }
+      if (p.kind == ProbeSpec::Kind::cable) {
+        bool ok = false;
+        for (const auto& part : c.parts) ok = ok || (part.name == p.cable && part.kind == PartSpec::Kind::cable);
+        if (!ok) pn.fail("cable", "no cable part named '" + p.cable + "'");
+        if (p.quantity == "touchdown" && !c.seabed.enabled)
+          pn.fail("quantity", "a touchdown point needs a 'seabed' section");
       }
       c.probes.push_back(p);
     }

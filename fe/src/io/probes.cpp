@@ -14,6 +14,10 @@ template <int D>
 Probe<D>::Probe(const ProbeSpec& spec, const Solver<D>& solver) : spec_(spec) {
   if (spec.kind == ProbeSpec::Kind::node) {
     node_ = select_nodes(solver.model(), spec.node).front();
+  } else if (spec.kind == ProbeSpec::Kind::cable) {
+    const auto& m = solver.model();
+    for (std::size_t i = 0; i < m.cables.size(); ++i)
+      if (m.part_names[m.cables[i].part] == spec.cable) cable_ = static_cast<int>(i);
   } else if (spec.kind == ProbeSpec::Kind::body) {
     const auto& bodies = solver.model().bodies;
     for (std::size_t i = 0; i < bodies.size(); ++i)
@@ -27,7 +31,8 @@ std::string Probe<D>::unit() const {
   if (spec_.kind == ProbeSpec::Kind::energy) return "J";
   if (q == "displacement" || q == "position") return "m";
   if (q == "velocity") return "m/s";
-  if (q == "reaction" || q == "interface_force") return "N";
+  if (q == "reaction" || q == "interface_force" || q == "tension") return "N";
+  if (q == "touchdown") return "m";
   if (q == "interface_moment") return "N m";
   if (q == "rotation" || q == "angle") return "deg";
   if (q == "angular_velocity") return "deg/s";
@@ -56,6 +61,32 @@ double Probe<D>::sample(const Solver<D>& solver) const {
     if (q == "internal") return e.internal;
     if (q == "external_work") return e.external_work;
     return e.kinetic + e.internal;
+  }
+  if (spec_.kind == ProbeSpec::Kind::cable) {
+    const auto& line = m.cables[cable_];
+    if (q == "touchdown") {
+      // the last node in contact with the seabed counted from the `from` end; the `from` node itself when
+      // none touches (the line is fully suspended: its touchdown is at the anchor)
+      int last = line.nodes.front();
+      for (int n : line.nodes) {
+        const int i = m.seabed.index_of(n);
+        if (i >= 0 && m.seabed.normal_force[i] > 0) last = n;
+      }
+      return component(m.x[last], spec_.component);
+    }
+    // Tension at an end: the force the line exerts on its support there. The end element's axial force N
+    // acts at its mid-length; the half element between it and the end node hangs on the support too (its
+    // lumped mass at the end node), so the end force is N e + (m_e / 2) g, which is the tension of the
+    // continuous line at its end in equilibrium (for a fixed anchor, its reaction).
+    const bool from = spec_.end == "from";
+    const int e = from ? line.elements.front() : line.elements.back();
+    const int n_end = from ? line.nodes.front() : line.nodes.back();
+    const auto& tr = m.trusses;
+    const int other = tr.nodes[e][0] == n_end ? tr.nodes[e][1] : tr.nodes[e][0];
+    const Vec<D> d = m.x[other] - m.x[n_end];
+    const Real l = d.norm();
+    const Vec<D> force = (l > 0 ? (tr.axial_force[e] + tr.damper_force[e]) / l : 0.0) * d + 0.5 * tr.mass[e] * m.gravity;
+    return component(force, spec_.component);
   }
   if (spec_.kind == ProbeSpec::Kind::node) {
     const int n = node_;

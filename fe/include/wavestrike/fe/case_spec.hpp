@@ -129,14 +129,25 @@ struct SpringSpec {
   double stiffness = 0, damping = 0;
 };
 
+/// `seabed:` a flat seabed under the cable parts (mooring lines): penalty contact with optional Coulomb
+/// friction (fe/contact/seabed.hpp). `level` is the height along the up axis (y in 2D, z in 3D).
+struct SeabedSpec {
+  bool enabled = false;
+  double level = 0, friction = 0, stiffness_ratio = 0.1, damping_ratio = 0.2;
+};
+
 /// A probe sampled at every output into history.csv.
 struct ProbeSpec {
   std::string name;
-  enum class Kind { node, body, energy } kind = Kind::node;
+  enum class Kind { node, body, energy, cable } kind = Kind::node;
   NodeSelector node;
   std::string body;
+  /// cable probes: the cable part, and which end (`from` or `to`: its first or last node)
+  std::string cable, end;
   /// node: displacement|velocity|position|reaction|rotation; body: position|velocity|angle|angular_velocity|
-  /// angular_momentum; energy: kinetic|internal|external_work|total
+  /// angular_momentum; energy: kinetic|internal|external_work|total; cable: tension (the force the line
+  /// exerts on the support at `end`) | touchdown (position of the last node on the seabed counted from the
+  /// `from` end: the touchdown point)
   std::string quantity;
   std::string component;  ///< x|y|z|magnitude
 };
@@ -203,6 +214,7 @@ struct CaseSpec {
   std::vector<LoadSpec> loads;
   std::vector<LumpedMassSpec> lumped_masses;
   std::vector<SpringSpec> springs;
+  SeabedSpec seabed;
   std::vector<ProbeSpec> probes;
   std::vector<MetricSpec> metrics;
   std::vector<PlotSpec> plots;

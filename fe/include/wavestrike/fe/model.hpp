@@ -11,6 +11,7 @@
 
 #include "wavestrike/common/real.hpp"
 #include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/contact/seabed.hpp"
 #include "wavestrike/fe/elements/beam2d.hpp"
 #include "wavestrike/fe/elements/shell_bt.hpp"
 #include "wavestrike/fe/elements/truss.hpp"
@@ -66,6 +67,15 @@ struct Model {
   ShellSet shells;  ///< used only in 3D
   std::vector<RigidBody<D>> bodies;
   V gravity = V::Zero();
+  Seabed<D> seabed;
+
+  /// Cable parts as lines: nodes in order from the `from` end (line) or the mesh's order, and the truss
+  /// element between nodes[k] and nodes[k + 1] (elements[k]): for the line tensions and the touchdown.
+  struct CableLine {
+    int part = -1;
+    std::vector<int> nodes, elements;
+  };
+  std::vector<CableLine> cables;
 
   // the contact interface: rigid-body surface nodes and nodes of contact: true parts (never cable nodes)
   std::vector<int> interface_nodes;

@@ -23,7 +23,7 @@ class Probe {
 
  private:
   ProbeSpec spec_;
-  int node_ = -1, body_ = -1;
+  int node_ = -1, body_ = -1, cable_ = -1;  ///< cable_: index into Model::cables
 };
 
 /// A sampled series.
