@@ -211,10 +211,13 @@ void Solver<D>::update_walls(Real t) {
   disp.resize(c_.motions.size());
   vel.resize(c_.motions.size());
   acc.resize(c_.motions.size());
+  // A dynamic relaxation (damping_ > 0) settles the fluid at rest: the prescribed walls (a wave paddle)
+  // wait at their start and begin with the transient's clock (issue 13: a moored body's relaxation).
+  const bool relaxing = damping_ > 0;
   for (std::size_t m = 0; m < c_.motions.size(); ++m) {
-    disp[m] = to_vec<D>(c_.motions[m].displacement(t));
-    vel[m] = to_vec<D>(c_.motions[m].velocity_at(t));
-    acc[m] = to_vec<D>(c_.motions[m].acceleration_at(t));
+    disp[m] = to_vec<D>(c_.motions[m].displacement(relaxing ? Real(0) : t));
+    vel[m] = relaxing ? Vec<D>::Zero() : to_vec<D>(c_.motions[m].velocity_at(t));
+    acc[m] = relaxing ? Vec<D>::Zero() : to_vec<D>(c_.motions[m].acceleration_at(t));
   }
   const std::size_t n = p_.size();
 #pragma omp parallel for schedule(static)

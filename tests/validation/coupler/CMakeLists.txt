@@ -122,3 +122,61 @@ add_test(NAME coupled_plate_hydrostatic_3d_contact_force
           --relative-tolerance 0.01 --no-run --expect-miss)
 set_tests_properties(coupled_plate_hydrostatic_3d_contact_force PROPERTIES LABELS validation_long TIMEOUT 60
   FIXTURES_REQUIRED plate_hydrostatic_3d)
+
+# Issue 13, moorings (docs/notes/issue-13-moorings.md). floating_box_waves_2d/moored_still.yaml: the box on two
+# lines in still water after the coupled dynamic relaxation (~1 min: default suite, label validation); its
+# fairlead pretension within 2 % of the elastic catenary (Irvine 1981; scripts/moored_body_analysis.py solves
+# it for the fairlead where the run put the body).
+set(box_moored_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/floating_box_moored_still)
+add_test(NAME coupled_floating_box_moored_still_run
+  COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/floating_box_waves_2d/moored_still.yaml
+          --out ${box_moored_dir} --timeout 600)
+set_tests_properties(coupled_floating_box_moored_still_run PROPERTIES LABELS validation TIMEOUT 700 RUN_SERIAL TRUE
+  FIXTURES_SETUP floating_box_moored_still)
+add_test(NAME coupled_floating_box_moored_still_pretension
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis.py
+          ${PROJECT_SOURCE_DIR}/cases/floating_box_waves_2d/moored_still.yaml ${box_moored_dir} --level-gauge level
+          --window 0 0.5 --no-plot --require fairlead_tension_error:0.02 --require particles_through_structure:0)
+set_tests_properties(coupled_floating_box_moored_still_pretension PROPERTIES LABELS validation TIMEOUT 120
+  FIXTURES_REQUIRED floating_box_moored_still)
+
+# floating_box_waves_2d/case.yaml: the free box in long waves (lambda/B = 21.5), heave RAO within 10 % of 1
+# against the wave measured either side of it (validation_long).
+set(box_waves_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/floating_box_waves_2d)
+add_test(NAME coupled_floating_box_waves_2d_run
+  COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/floating_box_waves_2d/case.yaml
+          --out ${box_waves_dir} --timeout 5000)
+set_tests_properties(coupled_floating_box_waves_2d_run PROPERTIES LABELS validation_long TIMEOUT 5400 RUN_SERIAL TRUE
+  FIXTURES_SETUP floating_box_waves_2d)
+add_test(NAME coupled_floating_box_waves_2d_heave_rao
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis.py
+          ${PROJECT_SOURCE_DIR}/cases/floating_box_waves_2d/case.yaml ${box_waves_dir} --wave-gauges g_up,g_down
+          --window 6 12 --no-plot --require heave_rao_error:0.10 --require particles_through_structure:0)
+set_tests_properties(coupled_floating_box_waves_2d_heave_rao PROPERTIES LABELS validation_long TIMEOUT 120
+  FIXTURES_REQUIRED floating_box_waves_2d)
+
+# calm_buoy_2d: the 2D section of the paper's CALM buoy, 30 s coupled relaxation then 60 s of a 12 m wave.
+# dp 1.5 m (label validation, a few minutes) and dp 0.75 m (validation_long): relaxed draft within 1 % of
+# Archimedes (with the lines' pull), fairlead tensions within 2 % of the catenary, no particle through the buoy.
+foreach(variant case dp_0.75)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/runs/calm_buoy_2d_${variant})
+  if(variant STREQUAL "case")
+    set(label validation)
+  else()
+    set(label validation_long)
+  endif()
+  add_test(NAME coupled_calm_buoy_2d_${variant}_run
+    COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/calm_buoy_2d/${variant}.yaml --out ${dir}
+            --timeout 5000)
+  set_tests_properties(coupled_calm_buoy_2d_${variant}_run PROPERTIES LABELS ${label} TIMEOUT 5400 RUN_SERIAL TRUE
+    FIXTURES_SETUP calm_buoy_2d_${variant})
+  foreach(figure draft_error:0.01 fairlead_tension_error:0.02 particles_through_structure:0)
+    string(REGEX REPLACE ":.*" "" fname ${figure})
+    add_test(NAME coupled_calm_buoy_2d_${variant}_${fname}
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis.py
+              ${PROJECT_SOURCE_DIR}/cases/calm_buoy_2d/${variant}.yaml ${dir} --level-gauge level --window 0 1
+              --no-plot --require ${figure})
+    set_tests_properties(coupled_calm_buoy_2d_${variant}_${fname} PROPERTIES LABELS ${label} TIMEOUT 120
+      FIXTURES_REQUIRED calm_buoy_2d_${variant})
+  endforeach()
+endforeach()
