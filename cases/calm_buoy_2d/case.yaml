@@ -1,6 +1,6 @@
 # calm_buoy_2d: a 2D section of the paper's CALM buoy (Campbell & Vignjevic, section 4.4): D = 12 m,
 # height 8 m, the 3D buoy's draft (400 t: 3.450 m in sea water), two mooring lines in the plane of the
-# section; depth 20 m; a 12 m regular wave of period 15 s from a piston paddle (first order: Madsen's
+# section; depth 21 m; a 12 m regular wave of period 15 s from a piston paddle (first order: Madsen's
 # correction is invalid at H L^2/h^3 = 59), the paper's 430.5 m flume with a damping zone about a
 # wavelength long behind the buoy. Coupled dynamic relaxation (30 s, rotation held) settles the draft
 # and the pretension; then 60 s of the wave. Coarse (dp 1.5 m, the paper's coarse spacing) for CI; dp 0.75 m
@@ -19,23 +19,26 @@ numerics:
   particle_spacing: 1.5
   kernel: wendland_c2
 motions:
-  paddle: {type: piston_wave, wave: regular, depth: 20.0, height: 12.0, period: 15.0, order: 1, ramp: 30.0}
+  paddle: {type: piston_wave, wave: regular, depth: 21.0, height: 12.0, period: 15.0, order: 1, ramp: 30.0}
 damping_zones:
-  - {from: [236.5, 0], to: [430.5, 0], strength: 0.5}
+  - {from: [235.5, 0], to: [430.5, 0], strength: 0.5}
 geometry:
-  domain: {min: [-20.0, -6.0], max: [436.5, 40.0]}
+  domain: {min: [-20.0, -6.0], max: [436.5, 41.0]}
   fluid:
     - difference:
-        - box: {min: [0.0, 0.0], max: [430.5, 20.0]}
-        - box: {min: [194.0, 16.55], max: [206.0, 24.55]}
+        - box: {min: [0.0, 0.0], max: [430.5, 21.0]}
+        # the buoy starts 0.45 m high (keel at 18 m, draft 3.0 m): its faces on the particle lattice's cell
+        # edges (0.5 dp from the nearest particles) and the water depth a whole number of dp, so that no
+        # particle starts inside the contact layer and the level is exact; it sinks to its draft in the relaxation
+        - box: {min: [193.5, 18.0], max: [205.5, 26.0]}
   walls:
-    - tank: {min: [-15.0, 0.0], max: [430.5, 34.0], layers: 3, open_top: true}
-    - box: {min: [-4.5, 0.0], max: [0.0, 34.0]}
+    - tank: {min: [-15.0, 0.0], max: [430.5, 35.0], layers: 3, open_top: true}
+    - box: {min: [-4.5, 0.0], max: [0.0, 35.0]}
       motion: paddle
 probes:
-  - {name: level, type: wave_gauge, position: [150.0], z_min: 0.0, z_max: 34.0, still_water_level: 20.0, interval: 0.1}
-  - {name: g_up, type: wave_gauge, position: [170.0], z_min: 0.0, z_max: 34.0, still_water_level: 20.0, interval: 0.1}
-  - {name: g_down, type: wave_gauge, position: [230.0], z_min: 0.0, z_max: 34.0, still_water_level: 20.0, interval: 0.1}
+  - {name: level, type: wave_gauge, position: [150.0], z_min: 0.0, z_max: 35.0, still_water_level: 21.0, interval: 0.1}
+  - {name: g_up, type: wave_gauge, position: [170.0], z_min: 0.0, z_max: 35.0, still_water_level: 21.0, interval: 0.1}
+  - {name: g_down, type: wave_gauge, position: [229.0], z_min: 0.0, z_max: 35.0, still_water_level: 21.0, interval: 0.1}
 relaxation:
   damping: 2               # [1/s], fluid damping during the coupled relaxation
 contact:
@@ -57,18 +60,18 @@ structure:
     - name: buoy
       type: rigid
       shape:
-        polygon: {points: [[194.0, 16.55], [206.0, 16.55], [206.0, 24.55], [194.0, 24.55]], node_spacing: 0.375}
+        polygon: {points: [[193.5, 18.0], [205.5, 18.0], [205.5, 26.0], [193.5, 26.0]], node_spacing: 0.375}
       mass: 42441.0          # 1025 x 12 x 3.4505 kg/m: the 3D buoy's draft, 400 t / (rho pi 6^2)
       constraints:
         - {dofs: [rz], phase: relaxation}
     # two lines of 200 trusses (the paper's count) from seabed anchors to the keel corners, 100 m long
     - {name: line_up, type: cable, material: chain, area: 1.0e-2,
-       line: {from: [98.4, 0.0], to: [194.0, 16.55], elements: 200, length: 100.0}}
+       line: {from: [98.8, 0.0], to: [193.5, 18.0], elements: 200, length: 100.0}}
     - {name: line_down, type: cable, material: chain, area: 1.0e-2,
-       line: {from: [301.6, 0.0], to: [206.0, 16.55], elements: 200, length: 100.0}}
+       line: {from: [300.2, 0.0], to: [205.5, 18.0], elements: 200, length: 100.0}}
   boundary:
-    - {at: [98.4, 0.0], fix: [x, y]}
-    - {at: [301.6, 0.0], fix: [x, y]}
+    - {at: [98.8, 0.0], fix: [x, y]}
+    - {at: [300.2, 0.0], fix: [x, y]}
   seabed: {level: 0.0}
   probes:
     - {name: line_up.fairlead_tension, cable: line_up, quantity: tension, end: to, component: magnitude}

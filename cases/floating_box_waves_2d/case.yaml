@@ -26,14 +26,14 @@ geometry:
   fluid:
     - difference:
         - box: {min: [0.0, 0.0], max: [5.808, 0.4]}
-        - box: {min: [2.375, 0.355], max: [2.465, 0.445]}
+        - box: {min: [2.37, 0.36], max: [2.46, 0.45]}
   walls:
     - tank: {min: [-0.2, 0.0], max: [5.808, 0.6], layers: 3, open_top: true}
     - box: {min: [-0.03, 0.0], max: [0.0, 0.6]}
       motion: paddle
 probes:
-  - {name: g_up, type: wave_gauge, position: [1.936], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
-  - {name: g_down, type: wave_gauge, position: [2.904], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
+  - {name: g_up, type: wave_gauge, position: [1.931], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
+  - {name: g_down, type: wave_gauge, position: [2.899], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
 relaxation:
   damping: 10
 contact:
@@ -50,8 +50,9 @@ structure:
     - name: box
       type: rigid
       shape:
-        polygon: {points: [[2.375, 0.355], [2.465, 0.355], [2.465, 0.445], [2.375, 0.445]], node_spacing: 0.0025}
-      mass: 4.05             # 0.5 x 1000 x 0.09^2 (per metre of width): draft 45 mm
+        polygon: {points: [[2.37, 0.36], [2.46, 0.36], [2.46, 0.45], [2.37, 0.45]], node_spacing: 0.0025}
+      mass: 4.05             # 0.5 x 1000 x 0.09^2 (per metre of width): draft 45 mm (it starts 5 mm high, its faces
+                             # on the particle lattice's cell edges, 0.5 dp from the nearest particles)
       constraints:
         - {dofs: [rz], phase: relaxation}
   probes:
