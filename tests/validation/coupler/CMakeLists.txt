@@ -156,15 +156,12 @@ set_tests_properties(coupled_floating_box_waves_2d_heave_rao PROPERTIES LABELS v
   FIXTURES_REQUIRED floating_box_waves_2d)
 
 # calm_buoy_2d: the 2D section of the paper's CALM buoy, 30 s coupled relaxation then 60 s of a 12 m wave.
-# dp 1.5 m (label validation, a few minutes) and dp 0.75 m (validation_long): relaxed draft within 1 % of
+# dp 1.5 m (about 4 min) and dp 0.75 m, both validation_long: relaxed draft within 1 % of
 # Archimedes (with the lines' pull), fairlead tensions within 2 % of the catenary, no particle through the buoy.
 foreach(variant case dp_0.75)
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/runs/calm_buoy_2d_${variant})
-  if(variant STREQUAL "case")
-    set(label validation)
-  else()
-    set(label validation_long)
-  endif()
+  # dp 1.5 m takes about 4 min on the 2 cores: over the default suite's minute, so validation_long as well
+  set(label validation_long)
   add_test(NAME coupled_calm_buoy_2d_${variant}_run
     COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/calm_buoy_2d/${variant}.yaml --out ${dir}
             --timeout 5000)
