@@ -74,6 +74,8 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   }
   if (root && !crossing.active())
     spdlog::info("the structure sent no interface facets: particles through the structure are not counted");
+  bool spacing_checked = false;
+  double max_facet_edge = 0;
   double crossing_t0 = 0, crossing_dt = 0;
   std::int64_t crossing_window = 0, crossing_windows_warned = 0;
   auto check_crossings = [&](const std::vector<Vec<D>>& nodes_now) {
@@ -209,6 +211,23 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
           nodes.v[j][d] = st->velocities[j * D + d];
         }
       if (crossing.window_open()) check_crossings(nodes.x);
+      if (!spacing_checked && crossing.active()) {
+        // Interface spacing (issue 12): the contact potential acts from the nodes only, so a facet edge longer
+        // than the particle spacing leaves room for a particle to pass between its nodes (2D beams and 3D shells
+        // alike; the paper's and this project's cases use dp/2).
+        spacing_checked = true;
+        const int nv = CrossingMonitor<D>::kFacetVertices;
+        for (std::size_t f = 0; f < crossing.facet_count(); ++f)
+          for (int k = 0; k < nv; ++k) {
+            const auto a = crossing.facets()[f * nv + k], b = crossing.facets()[f * nv + (k + 1) % nv];
+            max_facet_edge = std::max(max_facet_edge, static_cast<double>((nodes.x[a] - nodes.x[b]).norm()));
+          }
+        if (max_facet_edge > c.dp * (1 + 1e-9))
+          spdlog::warn("the interface mesh is too coarse for the particles: facet edges up to {:.4g} m = {:.3g} dp "
+                       "(dp = {:g} m): a particle fits between the nodes, where the contact does not hold it; use a "
+                       "node spacing of at most dp (dp/2 recommended)",
+                       max_facet_edge, max_facet_edge / c.dp, c.dp);
+      }
       try {
         solver->update_contact();
       } catch (const SphFailure& f) {
@@ -294,6 +313,9 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
         const auto& f = *crossing.first();
         first = {{"particle", f.particle}, {"facet", f.facet}, {"where", std::vector<double>(f.where.data(), f.where.data() + D)}};
       }
+      s["interface_spacing"] = {{"max_facet_edge_m", max_facet_edge},
+                                {"over_dp", max_facet_edge / c.dp},
+                                {"too_coarse", max_facet_edge > c.dp * (1 + 1e-9)}};
       s["structure_crossing"] = {{"facets", crossing.facet_count()},
                                  {"mode", c.checks.structure_crossing_fatal ? "fatal" : "count"},
                                  {"first", first}};

@@ -371,7 +371,12 @@ Model<D> build_model(const CaseSpec& spec) {
     b.mass = p.mass;
     V centroid;
     Eigen::Matrix<Real, R, R> inertia;
-    rigid_mass_properties<D>(p.shape, p.mass, centroid, inertia);
+    if (p.has_shape) {
+      rigid_mass_properties<D>(p.shape, p.mass, centroid, inertia);
+    } else {
+      centroid.setZero();  // the loader requires centre_of_gravity and inertia without a shape
+      inertia.setIdentity();
+    }
     if (p.inertia) {
       const auto& in = *p.inertia;
       if constexpr (D == 2) {
@@ -402,7 +407,7 @@ Model<D> build_model(const CaseSpec& spec) {
     }
     std::vector<V> pts;
     std::vector<Real> area;
-    rigid_surface<D>(p.shape, pts, area);
+    if (p.has_shape) rigid_surface<D>(p.shape, pts, area);
     const int body_id = static_cast<int>(m.bodies.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const int n = m.add_node(pts[i], part_id, false);
@@ -487,7 +492,8 @@ Model<D> build_model(const CaseSpec& spec) {
         if (!(area0 > 0))
           throw CaseError(spec.file, 0, "parts." + p.name, "shell element " + std::to_string(m.shells.size()) +
                                                                " has zero area (a degenerate or repeated quad)");
-        m.shells.add(q, mat_id, p.thickness, p.integration_points, mat.density, p.hourglass, static_cast<int>(pi));
+        m.shells.add(q, mat_id, p.thickness, p.integration_points, mat.density, p.hourglass, static_cast<int>(pi),
+                     mat.failure_strain ? *mat.failure_strain : std::numeric_limits<Real>::infinity());
         const std::size_t e = m.shells.size() - 1;
         const Real mn = m.shells.node_mass(e, area0);
         for (int k = 0; k < 4; ++k) {
@@ -642,6 +648,40 @@ Model<D> build_model(const CaseSpec& spec) {
     }
   }
 
+  // Ties: existing deformable nodes slaved to a rigid body (a trolley carrying a structure). Their mass
+  // joins the body's (and leaves the node, so gravity acts once); the body's inertia is what the case gives,
+  // so a tying body must keep its rotations fixed (the tied nodes' rotary inertia is not added to it).
+  for (const auto& p : spec.parts) {
+    if (!p.tie) continue;
+    const int bi = static_cast<int>(std::find_if(m.bodies.begin(), m.bodies.end(),
+                                                 [&](const RigidBody<D>& b) { return b.name == p.name; }) -
+                                    m.bodies.begin());
+    auto& b = m.bodies[bi];
+    const unsigned rot_all = ((1u << R) - 1u) << D;
+    if ((b.fixed_always & rot_all) != rot_all)
+      fail_at(*p.tie, "a body tied to deformable nodes must have all its rotations fixed ('constraints': "
+                      "rx, ry, rz, phase always): the tied nodes' mass joins its mass but not its inertia");
+    const auto frame = b.rotation();
+    for (int n : select_nodes(m, *p.tie)) {
+      if (m.body[n] >= 0) fail_at(*p.tie, "node " + std::to_string(n) + " is already slaved to rigid body '" +
+                                              m.bodies[m.body[n]].name + "'");
+      m.body[n] = bi;
+      b.nodes.push_back(n);
+      b.offsets.push_back(frame.transpose() * (m.x0[n] - b.x_cg));
+      b.mass += m.mass[n];
+      b.tied_mass += m.mass[n];
+      m.mass[n] = 0;
+    }
+  }
+  // Initial velocities of deformable nodes (a later entry wins; nodes slaved to a body move with it: the
+  // body's own 'velocity').
+  m.v_initial.assign(m.nodes(), V::Zero());
+  for (const auto& iv : spec.initial_velocities)
+    for (int n : select_nodes(m, iv.nodes))
+      if (m.body[n] < 0) m.v_initial[n] = to_vec<D>(iv.velocity);
+  for (std::size_t n = 0; n < m.nodes(); ++n)
+    if (m.body[n] < 0) m.v[n] = m.v_initial[n];
+
   // Boundary conditions.
   for (const auto& bc : spec.boundaries) {
     const unsigned bits = dof_bits(bc.fix, D);
@@ -653,6 +693,26 @@ Model<D> build_model(const CaseSpec& spec) {
       m.fixed[n] |= bits;
       if (bc.velocity) m.prescribed.push_back({n, bc.fix.empty() ? (1u << D) - 1 : bits, to_vec<D>(*bc.velocity), curve_id(bc.curve)});
     }
+  }
+  // Symmetry planes: the normal translation and the rotations about the two in-plane axes are fixed (the
+  // mirror image of a node's motion equals its own only then); nodes within the merge tolerance of the plane.
+  for (const auto& sy : spec.symmetry) {
+    unsigned bits = 1u << sy.axis;
+    if constexpr (D == 3) {
+      for (int r = 0; r < 3; ++r)
+        if (r != sy.axis) bits |= 1u << (D + r);
+    }
+    // (2D, plane x: the rotation about z is in-plane-normal: fixed as well)
+    if constexpr (D == 2) bits |= 1u << D;
+    int count = 0;
+    for (std::size_t n = 0; n < m.nodes(); ++n) {
+      if (m.body[n] >= 0 || std::abs(m.x0[n][sy.axis] - sy.at) > merge_tol) continue;
+      m.fixed[n] |= bits;
+      ++count;
+    }
+    if (count == 0)
+      throw CaseError(spec.file, 0, "symmetry", "no node on the symmetry plane " + std::string(sy.axis ? "y" : "x") +
+                                                   " = " + std::to_string(sy.at));
   }
   for (auto& pr : m.prescribed) m.fixed[pr.node] &= ~pr.dofs;  // prescribed dofs are driven, not fixed
   // Loads.

@@ -112,7 +112,15 @@ nlohmann::json Simulation<D>::summary(const std::string& status, const std::stri
   s["energies"] = {{"kinetic_J", e.kinetic}, {"internal_J", e.internal}, {"internal_elastic_J", e.elastic()},
                    {"internal_plastic_J", e.plastic}, {"hourglass_J", e.hourglass},
                    {"external_work_J", e.external_work}, {"interface_work_J", e.interface_work},
-                   {"damping_work_J", e.damping_work}, {"energy_balance_error", e.balance_error()}};
+                   {"eroded_J", e.eroded}, {"damping_work_J", e.damping_work},
+                   {"energy_balance_error", e.balance_error()}};
+  if (model.shells.size()) {
+    double max_ep = 0;
+    for (std::size_t i = 0; i < model.shells.size(); ++i) max_ep = std::max(max_ep, model.shells.max_eps_bar[i]);
+    s["shells"] = {{"max_effective_plastic_strain", max_ep},
+                   {"eroded", model.shells.eroded_count()},
+                   {"first_erosion_time_s", solver_.first_erosion_time()}};
+  }
 
   std::vector<common::Metric> metrics;
   nlohmann::json plots = nlohmann::json::array();
@@ -134,7 +142,7 @@ nlohmann::json Simulation<D>::summary(const std::string& status, const std::stri
   eb.tolerance = 0.01;
   eb.pass = max_balance_error_ <= 0.01;
   eb.unit = "-";
-  eb.note = "max over outputs of |KE + IE + damping - W_ext - E0| / max(KE, IE, |W_ext|, E0)";
+  eb.note = "max over outputs of |KE + IE + eroded + damping - W_ext - E0| / max(KE, IE, |W_ext|, E0)";
   metrics.push_back(eb);
   bool all_pass = true;
   for (const auto& m : metrics) all_pass = all_pass && m.pass;

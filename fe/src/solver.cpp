@@ -12,9 +12,9 @@ namespace wavestrike::fe {
 using common::SimClock;
 
 Real Energies::balance_error() const {
-  const Real imbalance = kinetic + internal + hourglass + damping_work - external_work - initial;
+  const Real imbalance = kinetic + internal + hourglass + eroded + damping_work - external_work - initial;
   const Real scale = std::max({std::abs(kinetic), std::abs(internal), std::abs(external_work), std::abs(initial),
-                               std::abs(damping_work), std::abs(hourglass)});
+                               std::abs(damping_work), std::abs(hourglass), std::abs(eroded)});
   return scale > 1e-300 ? std::abs(imbalance) / scale : 0.0;
 }
 
@@ -91,9 +91,13 @@ Real Solver<D>::kinetic_energy_half() const {
 template <int D>
 void Solver<D>::reset_energy_baseline() {
   auto& e = energies_;
-  Real internal = 0, plastic = 0, hourglass = 0;
+  Real internal = 0, plastic = 0, hourglass = 0, eroded = 0;
   for (std::size_t i = 0; i < model_.trusses.size(); ++i) internal += model_.trusses.strain_energy[i];
   for (std::size_t i = 0; i < model_.shells.size(); ++i) {
+    if (model_.shells.eroded[i]) {
+      eroded += model_.shells.strain_energy[i] + model_.shells.hourglass_energy[i];
+      continue;
+    }
     internal += model_.shells.strain_energy[i];
     plastic += model_.shells.plastic_work[i];
     hourglass += model_.shells.hourglass_energy[i];
@@ -107,8 +111,9 @@ void Solver<D>::reset_energy_baseline() {
   e.internal = internal;
   e.plastic = plastic;
   e.hourglass = hourglass;
+  e.eroded = eroded;
   e.external_work = e.interface_work = e.damping_work = 0;
-  e.initial = e.kinetic + e.internal + e.hourglass;
+  e.initial = e.kinetic + e.internal + e.hourglass + e.eroded;
   damping_acc_ = 0;
   damper_baseline_ = 0;
   for (const auto& s : model_.springs) damper_baseline_ += s.damper_work;
@@ -452,6 +457,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
       else
         v_new[k] = (d_minus * v_old[k] + dt_avg * f[k] / b.mass) / d_plus;
     }
+    b.acceleration = (v_new - v_old) / dt_avg;
     b.v_cg = v_new;
     const unsigned rot_bits = b.prescribed ? ((1u << R) - 1u) : (fx >> D);
     b.angular_momentum = (d_minus * l_old + dt_avg * tau) / d_plus;
@@ -494,8 +500,13 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   Real internal = 0, plastic = 0, damper = 0, hourglass = 0;
   for (std::size_t i = 0; i < m.trusses.size(); ++i) internal += m.trusses.strain_energy[i];
   {
-    const auto sh = chunked_sum<3>(static_cast<long>(m.shells.size()), sum_scratch_,
-                                   [&](long i, std::array<Real, 3>& acc) {
+    const auto sh = chunked_sum<5>(static_cast<long>(m.shells.size()), sum_scratch_,
+                                   [&](long i, std::array<Real, 5>& acc) {
+                                     if (m.shells.eroded[i]) {
+                                       acc[3] += m.shells.strain_energy[i] + m.shells.hourglass_energy[i];
+                                       acc[4] += 1;
+                                       return;
+                                     }
                                      acc[0] += m.shells.strain_energy[i];
                                      acc[1] += m.shells.plastic_work[i];
                                      acc[2] += m.shells.hourglass_energy[i];
@@ -503,6 +514,10 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     internal += sh[0];
     plastic += sh[1];
     hourglass += sh[2];
+    energies_.eroded = sh[3];
+    const auto eroded_now = static_cast<std::size_t>(sh[4]);
+    if (eroded_now > eroded_count_ && first_erosion_time_ < 0) first_erosion_time_ = t;
+    eroded_count_ = eroded_now;
   }
   for (std::size_t i = 0; i < m.beams.size(); ++i) {
     internal += m.beams.strain_energy[i];
@@ -613,6 +628,8 @@ void Solver<D>::set_phase(Phase phase, Real damping) {
 
 template <int D>
 void Solver<D>::apply_initial_velocities() {
+  for (std::size_t n = 0; n < model_.nodes(); ++n)
+    if (model_.body[n] < 0) model_.v[n] = model_.v_initial[n];
   for (std::size_t bi = 0; bi < model_.bodies.size(); ++bi) {
     const auto& p = *std::find_if(spec_.parts.begin(), spec_.parts.end(),
                                   [&](const PartSpec& s) { return s.name == model_.bodies[bi].name; });
@@ -733,6 +750,8 @@ void Solver<D>::write_restart(const std::string& path) const {
     for (double q : m.shells.hourglass_force[e]) o.push_back(q);
   }
   m.shells.padded_state(d.reals["shell_stress"], d.reals["shell_eps_bar"]);
+  d.integers["shell_eroded"] = std::vector<std::int64_t>(m.shells.eroded.begin(), m.shells.eroded.end());
+  d.reals["erosion"] = {energies_.eroded, first_erosion_time_};
   d.reals["body"] = {};
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     const auto& b = m.bodies[bi];
@@ -833,6 +852,19 @@ void Solver<D>::read_restart(const std::string& path) {
     m.shells.set_padded_state(d.real_array("shell_stress"), d.real_array("shell_eps_bar"));
   } catch (const std::runtime_error& e) {
     fail(e.what());
+  }
+  {
+    const auto& er = d.integer_array("shell_eroded");
+    if (er.size() != m.shells.size()) fail("shell erosion state has the wrong size");
+    eroded_count_ = 0;
+    for (std::size_t e = 0; e < m.shells.size(); ++e) {
+      m.shells.eroded[e] = er[e] ? 1 : 0;
+      eroded_count_ += m.shells.eroded[e];
+      if (er[e]) m.shells.force[e].fill(0.0);
+    }
+    const auto& es = d.real_array("erosion");
+    energies_.eroded = es.at(0);
+    first_erosion_time_ = es.at(1);
   }
   const auto& bo = d.real_array("body");
   i = 0;

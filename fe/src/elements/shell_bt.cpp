@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -47,8 +48,10 @@ const GaussTable& gauss_table() {
 }  // namespace
 
 void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip, Real rho, Real hourglass,
-                   int part_id) {
+                   int part_id, Real failure_eps) {
   nodes.push_back(n);
+  failure_strain.push_back(failure_eps);
+  eroded.push_back(0);
   material.push_back(material_id);
   points.push_back(nip);
   part.push_back(part_id);
@@ -70,6 +73,12 @@ void ShellSet::add(const std::array<int, 4>& n, int material_id, Real t, int nip
   max_von_mises.push_back(0);
   area.push_back(0);
   status.push_back(0);
+}
+
+std::size_t ShellSet::eroded_count() const {
+  std::size_t k = 0;
+  for (auto f : eroded) k += f;
+  return k;
 }
 
 void ShellSet::padded_state(std::vector<Real>& stress_out, std::vector<Real>& eps_bar_out) const {
@@ -101,6 +110,12 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
   (void)gauss_table();  // initialise outside the parallel region
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (long e = 0; e < n; ++e) {
+    if (eroded[e]) {
+      // gone: no force, no step limit (its force array was zeroed when it eroded)
+      stable_dt[e] = std::numeric_limits<Real>::infinity();
+      status[e] = 0;
+      continue;
+    }
     const auto& nd = nodes[e];
     const V3 x1 = x[nd[0]], x2 = x[nd[1]], x3 = x[nd[2]], x4 = x[nd[3]];
     // co-rotational frame (Belytschko, Lin & Tsay 1984, eq. 2): e3 normal to the diagonals, e1 along 1-2
@@ -252,6 +267,12 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     }
     const Real lmax = std::sqrt(l2max);
     stable_dt[e] = a / lmax / wave_speed[e];
+    if (max_ep >= failure_strain[e]) {
+      // erosion at the end of this step: the element's last force is not applied
+      eroded[e] = 1;
+      out.fill(0.0);
+      stable_dt[e] = std::numeric_limits<Real>::infinity();
+    }
   }
 }
 

@@ -119,13 +119,14 @@ MaterialSpec material(const CaseNode& n, const std::string& name) {
     n.allow_keys({"type", "density", "youngs_modulus", "poisson_ratio"});
   } else {
     n.allow_keys({"type", "density", "youngs_modulus", "poisson_ratio", "yield_stress", "hardening_modulus",
-                  "curve"});
+                  "curve", "failure_strain"});
     m.kind = MaterialSpec::Kind::j2;
   }
   m.density = n.real("density", Bounds::positive());
   m.youngs_modulus = n.real("youngs_modulus", Bounds::positive());
   m.poisson_ratio = n.real_or("poisson_ratio", 0.3, {-1.0, 0.5, true, true});
   if (m.kind == MaterialSpec::Kind::j2) {
+    if (n.has("failure_strain")) m.failure_strain = n.real("failure_strain", Bounds::positive());
     if (n.has("curve")) {
       if (n.has("yield_stress") || n.has("hardening_modulus"))
         n.fail("curve", "give either 'curve' or 'yield_stress' + 'hardening_modulus', not both");
@@ -323,8 +324,19 @@ PartSpec part(const CaseNode& n, int dim) {
   if (type == "rigid") {
     p.kind = PartSpec::Kind::rigid;
     n.allow_keys({"name", "type", "shape", "mass", "inertia", "centre_of_gravity", "velocity",
-                  "angular_velocity", "constraints", "prescribed_velocity", "contact"});
-    p.shape = rigid_shape(n.map("shape"), dim);
+                  "angular_velocity", "constraints", "prescribed_velocity", "contact", "tie"});
+    if (n.has("tie")) {
+      const auto tn = n.map("tie");
+      tn.allow_keys({"at", "part", "box"});
+      p.tie = selector(tn, dim);
+    }
+    p.has_shape = n.has("shape");
+    if (p.has_shape)
+      p.shape = rigid_shape(n.map("shape"), dim);
+    else if (!p.tie)
+      n.fail_here("give 'shape' (and/or 'tie': existing nodes the body carries)");
+    else if (!n.has("centre_of_gravity") || !n.has("inertia"))
+      n.fail_here("a rigid body without 'shape' needs 'centre_of_gravity' and 'inertia'");
     p.mass = n.real("mass", Bounds::positive());
     if (n.has("inertia")) {
       if (dim == 2) {
@@ -449,8 +461,8 @@ ProbeSpec probe(const CaseNode& n, int dim) {
     n.allow_keys({"name", "body", "quantity", "component"});
     p.kind = ProbeSpec::Kind::body;
     p.body = n.text("body");
-    p.quantity = n.choice("quantity", {"position", "velocity", "angle", "angular_velocity", "angular_momentum",
-                                        "interface_force", "interface_moment"});
+    p.quantity = n.choice("quantity", {"position", "velocity", "acceleration", "angle", "angular_velocity",
+                                        "angular_momentum", "interface_force", "interface_moment"});
   } else {
     n.allow_keys({"name", "energy"});
     p.kind = ProbeSpec::Kind::energy;
@@ -552,7 +564,7 @@ MetricSpec metric(const CaseNode& n) {
 CaseSpec parse(const CaseNode& root, bool embedded = false) {
   std::vector<std::string> keys{"case", "description", "dimension", "time", "gravity", "relaxation", "curves",
                                 "materials", "parts", "boundary", "loads", "lumped_masses", "springs", "probes",
-                                "metrics", "plots", "output"};
+                                "metrics", "plots", "output", "initial_velocities", "symmetry"};
   if (embedded) keys.push_back("backend");
   root.allow_keys(keys);
   CaseSpec c;
@@ -690,6 +702,32 @@ CaseSpec parse(const CaseNode& root, bool embedded = false) {
       m.mass = mn.real("mass", Bounds::positive());
       c.lumped_masses.push_back(m);
     }
+  }
+  if (root.has("initial_velocities")) {
+    for (const auto& vn : root.sequence("initial_velocities")) {
+      vn.allow_keys({"at", "part", "box", "velocity"});
+      InitialVelocitySpec v;
+      v.nodes = selector(vn, d);
+      check_selector(vn, v.nodes);
+      v.velocity = point(vn, "velocity", d);
+      c.initial_velocities.push_back(v);
+    }
+  }
+  if (root.has("symmetry")) {
+    for (const auto& sn : root.sequence("symmetry")) {
+      sn.allow_keys({"plane", "at"});
+      SymmetrySpec sy;
+      // vertical planes only (gravity is along the last axis)
+      const auto ax = d == 2 ? sn.choice("plane", {"x"}) : sn.choice("plane", {"x", "y"});
+      sy.axis = ax == "x" ? 0 : 1;
+      sy.at = sn.real("at");
+      c.symmetry.push_back(sy);
+    }
+  }
+  for (const auto& pn : root.sequence("parts")) {
+    if (!pn.has("tie")) continue;
+    const auto tn = pn.map("tie");
+    check_selector(tn, selector(tn, d));
   }
   if (root.has("springs")) {
     for (const auto& sn : root.sequence("springs")) {

@@ -27,6 +27,7 @@ std::string Probe<D>::unit() const {
   if (spec_.kind == ProbeSpec::Kind::energy) return "J";
   if (q == "displacement" || q == "position") return "m";
   if (q == "velocity") return "m/s";
+  if (q == "acceleration") return "m/s2";
   if (q == "reaction" || q == "interface_force") return "N";
   if (q == "interface_moment") return "N m";
   if (q == "rotation" || q == "angle") return "deg";
@@ -68,6 +69,7 @@ double Probe<D>::sample(const Solver<D>& solver) const {
   const auto& b = m.bodies[body_];
   if (q == "position") return component(b.x_cg, spec_.component);
   if (q == "velocity") return component(b.v_cg, spec_.component);
+  if (q == "acceleration") return component(b.acceleration, spec_.component);
   if (q == "angular_momentum") return component(b.angular_momentum, spec_.component);
   if (q == "angular_velocity") return deg * component(b.angular_velocity(), spec_.component);
   if (q == "interface_force" || q == "interface_moment") {

@@ -1,5 +1,5 @@
 add_executable(fe_unit_tests test_j2.cpp test_rigid_body.cpp test_case_loader.cpp test_solver.cpp
-  test_shell_mesh.cpp test_metrics.cpp test_history.cpp test_simulation.cpp test_program_restart.cpp)
+  test_shell_mesh.cpp test_erosion_tie_symmetry.cpp test_metrics.cpp test_history.cpp test_simulation.cpp test_program_restart.cpp)
 target_link_libraries(fe_unit_tests PRIVATE wavestrike::fe GTest::gtest_main wavestrike::build_flags)
 target_compile_definitions(fe_unit_tests PRIVATE WAVESTRIKE_FE_EXE="$<TARGET_FILE:wavestrike-fe>"
   WAVESTRIKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

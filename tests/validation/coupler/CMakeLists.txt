@@ -122,3 +122,25 @@ add_test(NAME coupled_plate_hydrostatic_3d_contact_force
           --relative-tolerance 0.01 --no-run --expect-miss)
 set_tests_properties(coupled_plate_hydrostatic_3d_contact_force PROPERTIES LABELS validation_long TIMEOUT 60
   FIXTURES_REQUIRED plate_hydrostatic_3d)
+
+# Issue 12: the helicopter sub-floor drop (cases/subfloor_drop/dp_0.05.yaml, quarter model, 600 kg at 7.95
+# m/s; ~2 min on the shared 2 cores: validation_long). One run (a fixture), then scripts/subfloor_analysis.py:
+# no particle through the intact skin (met: 0), and the FE energy balance within 2 % (missed: 14 % at 40 ms,
+# growing with the skin's plastic deformation; docs/notes/issue-12.md, Session 3): an expected failure that
+# matches the script's own FAIL line, so a crash still fails.
+set(subfloor_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.05)
+add_test(NAME coupled_subfloor_drop_dp0.05_run
+  COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/subfloor_drop/dp_0.05.yaml
+          --out ${subfloor_dir} --timeout 1200)
+set_tests_properties(coupled_subfloor_drop_dp0.05_run PROPERTIES LABELS validation_long TIMEOUT 1300 RUN_SERIAL TRUE
+  FIXTURES_SETUP subfloor_drop_dp0.05)
+add_test(NAME coupled_subfloor_drop_dp0.05_particles_through_structure
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py ${subfloor_dir}
+          --only particles_through_structure)
+add_test(NAME coupled_subfloor_drop_dp0.05_energy_balance
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py ${subfloor_dir}
+          --only energy_balance_error --max-energy-error 0.02)
+set_tests_properties(coupled_subfloor_drop_dp0.05_particles_through_structure coupled_subfloor_drop_dp0.05_energy_balance
+  PROPERTIES LABELS validation_long TIMEOUT 120 FIXTURES_REQUIRED subfloor_drop_dp0.05)
+set_tests_properties(coupled_subfloor_drop_dp0.05_energy_balance PROPERTIES
+  PASS_REGULAR_EXPRESSION "energy_balance_error [0-9.e-]+ FAIL \\(<= 0.02\\)")

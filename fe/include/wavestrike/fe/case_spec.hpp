@@ -28,6 +28,8 @@ struct MaterialSpec {
   double density = 0, youngs_modulus = 0, poisson_ratio = 0;
   double yield_stress = 0, hardening_modulus = 0;
   std::vector<double> curve_plastic_strain, curve_stress;  ///< empty: linear hardening
+  /// j2 `failure_strain`: effective plastic strain at which a shell erodes (unset: never)
+  std::optional<double> failure_strain;
 };
 
 /// A reference to nodes: by coordinates (`at`, the node within tolerance), by part, or by a box.
@@ -100,6 +102,10 @@ struct PartSpec {
   std::vector<ConstraintSpec> constraints;
   std::optional<Point3> prescribed_velocity;
   std::string prescribed_curve;
+  /// rigid `tie`: existing (deformable) nodes slaved to the body, e.g. a trolley carrying a structure; their
+  /// mass joins the body's. Without `shape` the body has no surface nodes of its own.
+  std::optional<NodeSelector> tie;
+  bool has_shape = true;
   std::string where;
 };
 
@@ -116,6 +122,19 @@ struct LoadSpec {
   Point3 moment{};
   std::string curve;  ///< empty: constant
   enum class Phase { always, relaxation, transient } phase = Phase::always;  ///< when the load acts
+};
+
+/// Initial velocity of the deformable nodes a selector picks (rigid bodies have their own `velocity`).
+struct InitialVelocitySpec {
+  NodeSelector nodes;
+  Point3 velocity{};
+};
+
+/// A symmetry plane x_axis = at: its nodes keep the normal translation and the two in-plane rotations fixed
+/// (the mirror image's conditions; a node slaved to a rigid body is left to the body's constraints).
+struct SymmetrySpec {
+  int axis = 0;
+  double at = 0;
 };
 
 struct LumpedMassSpec {
@@ -202,6 +221,8 @@ struct CaseSpec {
   std::vector<BoundarySpec> boundaries;
   std::vector<LoadSpec> loads;
   std::vector<LumpedMassSpec> lumped_masses;
+  std::vector<InitialVelocitySpec> initial_velocities;
+  std::vector<SymmetrySpec> symmetry;
   std::vector<SpringSpec> springs;
   std::vector<ProbeSpec> probes;
   std::vector<MetricSpec> metrics;

@@ -25,6 +25,7 @@ struct Model {
   using W = Eigen::Matrix<Real, R, 1>;
 
   // ---- nodes (x, v: central difference; v is at the half step t - dt/2) ----
+  std::vector<V> v_initial;  ///< the case's initial velocity of each deformable node (initial_velocities)
   std::vector<V> x0, x, v, f_int, f_ext, f_interface, f_work_prev, reaction;
   std::vector<W> rot, omega, m_int, m_ext, m_work_prev;
   std::vector<Real> mass, rot_inertia;

@@ -32,11 +32,14 @@ namespace wavestrike::fe {
 enum class Phase { relaxation, transient };
 
 /// Energies at the last completed step [J]. The balance (LS-DYNA's energy ratio, in this form):
-///   kinetic + internal + damping_work - external_work = initial (kinetic + internal at the baseline)
+///   kinetic + internal + hourglass + eroded + damping_work - external_work = initial (kinetic + internal at the baseline)
 /// internal is from the element stresses (trapezoidal in strain), independent of the nodal work, so the
 /// balance is a real check on the forces and the time integration.
 struct Energies {
   Real kinetic = 0, internal = 0, plastic = 0, hourglass = 0;
+  /// Internal (strain, plastic and hourglass) energy of the eroded shells, frozen at their erosion: it left
+  /// the structure with them and stays in the balance. internal, plastic and hourglass count intact elements.
+  Real eroded = 0;
   Real external_work = 0;   ///< gravity, loads, prescribed motion and interface forces
   Real interface_work = 0;  ///< the part of external_work done by the interface (coupling) forces
   Real damping_work = 0;    ///< dissipated by relaxation damping and discrete dampers
@@ -122,6 +125,9 @@ class Solver {
   const Model_& model() const { return model_; }
   int stable_step_element() const { return dt_element_; }  ///< id of the element that sets the step
   const std::string& stable_step_kind() const { return dt_kind_; }
+  /// Shells eroded so far, and the time of the first erosion [s] (-1: none).
+  std::size_t eroded_shells() const { return eroded_count_; }
+  double first_erosion_time() const { return first_erosion_time_; }
 
  private:
   void compute_forces(double t);
@@ -150,6 +156,8 @@ class Solver {
   std::vector<unsigned> driven_;  ///< dofs with a prescribed velocity, per node
   std::vector<std::array<Real, 8>> sum_scratch_;  ///< per-chunk partial sums of the energy bookkeeping
   Real damping_acc_ = 0, damper_baseline_ = 0;
+  std::size_t eroded_count_ = 0;
+  double first_erosion_time_ = -1;
 };
 
 extern template class Solver<2>;

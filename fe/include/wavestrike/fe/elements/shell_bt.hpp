@@ -8,6 +8,7 @@
 // are meant flat or gently curved.
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "wavestrike/common/real.hpp"
@@ -26,6 +27,11 @@ struct ShellSet {
   std::vector<int> material, points, part;
   std::vector<Real> thickness, density, hourglass_ratio;
   std::vector<Real> wave_speed;  ///< plate wave speed sqrt(E / (rho (1 - nu^2))) [m/s], from the material at add()
+  /// Erosion limit on the effective plastic strain, per element (from its material; +inf: none). An element
+  /// erodes at the end of the step in which any of its through-thickness points reaches it (LS-DYNA *MAT_024
+  /// FAIL with NUMFIP = 1): from then on it gives no force, does not limit the step and its energies are frozen
+  /// (the solver books them as `eroded`). Its nodes keep their mass.
+  std::vector<Real> failure_strain;
   // state
   /// Per through-thickness point, packed: element e's points are [point_start[e], point_start[e] + points[e])
   /// (stress: kStress values per point). Restart files keep the padded layout (kMaxThickness points).
@@ -37,10 +43,13 @@ struct ShellSet {
   std::vector<std::array<Real, 24>> force;  ///< per node (fx, fy, fz, mx, my, mz), global, internal
   std::vector<Real> stable_dt, max_eps_bar, max_von_mises, area;
   std::vector<std::uint8_t> status;  ///< 0 ok, 1 inverted / degenerate
+  std::vector<std::uint8_t> eroded;  ///< 1: removed by the erosion criterion (state, kept in restarts)
 
   std::size_t size() const { return nodes.size(); }
   /// Appends an element; materials[material_id] must exist.
-  void add(const std::array<int, 4>& n, int material_id, Real t, int nip, Real rho, Real hourglass, int part_id);
+  void add(const std::array<int, 4>& n, int material_id, Real t, int nip, Real rho, Real hourglass, int part_id,
+           Real failure_eps = std::numeric_limits<Real>::infinity());
+  std::size_t eroded_count() const;
   /// Lumped translational mass and rotary inertia per node of element e at its initial area.
   Real node_mass(std::size_t e, Real area0) const { return 0.25 * density[e] * thickness[e] * area0; }
   static Real node_rotary_inertia(Real node_mass, Real t, Real area0) {

@@ -30,7 +30,9 @@ struct RigidBody {
   Real angle = 0;  ///< 2D orientation [rad]
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< 3D: body -> space
   W angular_momentum = W::Zero();  ///< spatial, at the half step
-  std::vector<int> nodes;         ///< slaved node ids
+  std::vector<int> nodes;         ///< slaved node ids (surface nodes, then tied nodes)
+  Real tied_mass = 0;             ///< the tied nodes' mass, included in `mass`
+  V acceleration = V::Zero();     ///< (v^{n+1/2} - v^{n-1/2}) / dt^n_avg of the last step [m/s^2]
   std::vector<V> offsets;         ///< node position - cg, in the body frame
   // constraints: bit i for translation i, bit D + j for rotation j
   unsigned fixed_always = 0, fixed_relaxation = 0;
