@@ -23,6 +23,7 @@ using namespace wavestrike::fe;
 
 static bool print_energies = false;
 static int max_pre_steps = 3000;
+static double plastic_gravity = 2000.0;
 
 /// CPU time of the process, all threads [s]: on a shared machine, time spent descheduled does not count
 /// (OpenMP threads spinning at a barrier do).
@@ -42,7 +43,8 @@ static double run(int n, int threads, long long element_steps, bool plastic_regi
   omp_set_num_threads(threads);
   // simply supported square plate (edges: z fixed) under a body load five times its yield-line collapse load
   // (24 M0 / L^2, M0 = sigma_y t^2 / 4): it yields in bending within a few hundred steps
-  const std::string g = plastic_regime ? "-2000.0" : "-4.0";  // 5 x and 1 % of the collapse load (400 m/s2)
+  // 1 % of the collapse load (about 400 m/s2) and, by default, five times it (--plastic-gravity)
+  const std::string g = plastic_regime ? std::to_string(-plastic_gravity) : "-4.0";
   const std::string text = "case: bench\ndimension: 3\ntime: {end: 1.0, output_interval: 1.0}\ngravity: [0, 0, " + g + "]\n"
                            "materials:\n  mild: {type: j2, density: 7850.0, youngs_modulus: 2.1e11, poisson_ratio: 0.3,"
                            " yield_stress: 2.5e8, hardening_modulus: 1.0e9}\n"
@@ -102,6 +104,8 @@ int main(int argc, char** argv) {
                "change leaves the results bitwise the same)");
   app.add_option("--max-pre-steps", max_pre_steps, "plastic regime: at most this many untimed steps to reach half the "
                  "shells yielding per step (default 3000)")->check(CLI::Range(0, 10000000));
+  app.add_option("--plastic-gravity", plastic_gravity, "plastic regime: the body load [m/s2] (default 2000, five times "
+                 "the yield-line collapse load; larger loads spread the plastic flow over the plate)")->check(CLI::Range(1.0, 1e9));
   CLI11_PARSE(app, argc, argv);
   std::printf("# Belytschko-Tsay shells, J2 (linear hardening), 5 integration points; element-steps per second\n");
   std::printf("%8s %10s %8s %8s %16s %16s %12s %10s %16s\n", "regime", "elements", "threads", "steps", "elem-steps/s",
