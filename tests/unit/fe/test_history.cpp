@@ -44,11 +44,13 @@ parts:
   Solver<3> s(spec);
   const HistoryLayout<3> layout(s, {}, false);
   const auto& cols = layout.columns();
-  ASSERT_GE(cols.size(), 24u);
-  EXPECT_EQ(cols[12].name, "box.x");
-  EXPECT_EQ(cols[12].unit, "m");
-  EXPECT_EQ(cols[20].name, "box.rz");
-  EXPECT_EQ(cols[20].unit, "deg");
+  ASSERT_GE(cols.size(), 25u);
+  EXPECT_EQ(cols[7].name, "hourglass");
+  EXPECT_EQ(cols[8].name, "eroded");  // issue 12: the eroded shells' energy, after hourglass
+  EXPECT_EQ(cols[13].name, "box.x");
+  EXPECT_EQ(cols[13].unit, "m");
+  EXPECT_EQ(cols[21].name, "box.rz");
+  EXPECT_EQ(cols[21].unit, "deg");
   advance(s, 0.5);
   const auto row = layout.row(s, 1e-3, {});
   ASSERT_EQ(row.size(), cols.size());
