@@ -125,7 +125,7 @@ set_tests_properties(coupled_plate_hydrostatic_3d_contact_force PROPERTIES LABEL
 
 # Issue 12: the helicopter sub-floor drop (cases/subfloor_drop/dp_0.05.yaml, quarter model, 600 kg at 7.95
 # m/s; ~2 min on the shared 2 cores: validation_long). One run (a fixture), then scripts/subfloor_analysis.py:
-# no particle through the intact skin (met: 0), and the FE energy balance within 2 % (missed: 14 % at 40 ms,
+# no particle through the intact skin (met: 0), and the FE energy balance within 2 % (missed: 14 % at 40 ms (17 % at 4 cm, 21 % at 3 cm),
 # growing with the skin's plastic deformation; docs/notes/issue-12.md, Session 3): an expected failure that
 # matches the script's own FAIL line, so a crash still fails.
 set(subfloor_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.05)
@@ -144,3 +144,18 @@ set_tests_properties(coupled_subfloor_drop_dp0.05_particles_through_structure co
   PROPERTIES LABELS validation_long TIMEOUT 120 FIXTURES_REQUIRED subfloor_drop_dp0.05)
 set_tests_properties(coupled_subfloor_drop_dp0.05_energy_balance PROPERTIES
   PASS_REGULAR_EXPRESSION "energy_balance_error [0-9.e-]+ FAIL \\(<= 0.02\\)")
+# The 4 cm and 3 cm drops (~2 and ~3.5 min on the shared 2 cores) and the paper's convergence check: their
+# CFC 180 peaks within 10 % of each other (met: 129.2 g and 128.2 g, 0.8 %).
+foreach(dp 0.04 0.03)
+  add_test(NAME coupled_subfloor_drop_dp${dp}_run
+    COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/subfloor_drop/dp_${dp}.yaml
+            --out ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp${dp} --timeout 2400)
+  set_tests_properties(coupled_subfloor_drop_dp${dp}_run PROPERTIES LABELS validation_long TIMEOUT 2500 RUN_SERIAL TRUE
+    FIXTURES_SETUP subfloor_drop_fine)
+endforeach()
+add_test(NAME coupled_subfloor_drop_peak_agreement_4cm_3cm
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.04 --compare ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.03
+          --only peak_difference_last_two --max-peak-difference 0.10)
+set_tests_properties(coupled_subfloor_drop_peak_agreement_4cm_3cm PROPERTIES LABELS validation_long TIMEOUT 120
+  FIXTURES_REQUIRED subfloor_drop_fine)
