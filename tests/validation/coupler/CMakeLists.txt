@@ -29,7 +29,8 @@ foreach(case float_square_half/case_boundary_particles float_square_quarter/case
             ${PROJECT_SOURCE_DIR}/cases/${case}.yaml ${CMAKE_CURRENT_BINARY_DIR}/runs/${name})
   set_tests_properties(coupled_${name} PROPERTIES LABELS validation_long TIMEOUT 5400 RUN_SERIAL TRUE)
   if(case MATCHES "rising_cylinder")
-    set_tests_properties(coupled_${name} PROPERTIES WILL_FAIL TRUE)
+    # the expected miss itself (the peak above the band), not any failure: a crashed job prints no such line
+    set_tests_properties(coupled_${name} PROPERTIES PASS_REGULAR_EXPRESSION "fe\\.peak_rise_velocity: [^\n]*FAIL")
   endif()
 endforeach()
 

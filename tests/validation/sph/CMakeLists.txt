@@ -13,7 +13,7 @@ foreach(name Dambreak2D Hydrostatic2D HydrostaticWallForce2D Hydrostatic3D)
   set_tests_properties(sph.validation.${name} PROPERTIES LABELS validation TIMEOUT 900)
 endforeach()
 # Buchner's P1 (cases/dambreak_pressure_2d): one run (the fixture), then the arrival check and the
-# peak/plateau check, which misses its targets and is marked as the expected failure it is (README).
+# peak/plateau check, which misses its targets: it checks that known shortfall (README), so a crash fails it.
 add_test(NAME sph.validation.DambreakPressure2D.run
          COMMAND test_sph_validation --gtest_filter=SphValidation.DambreakPressure2DRun)
 add_test(NAME sph.validation.DambreakPressure2D.arrival
@@ -25,7 +25,7 @@ set_tests_properties(sph.validation.DambreakPressure2D.run PROPERTIES LABELS val
 set_tests_properties(sph.validation.DambreakPressure2D.arrival PROPERTIES LABELS validation TIMEOUT 120
                      FIXTURES_REQUIRED sph_dambreak_pressure_2d)
 set_tests_properties(sph.validation.DambreakPressure2D.peak_plateau PROPERTIES LABELS validation TIMEOUT 120
-                     FIXTURES_REQUIRED sph_dambreak_pressure_2d WILL_FAIL TRUE)
+                     FIXTURES_REQUIRED sph_dambreak_pressure_2d)
 # The first sloshing mode in a closed tank (cases/standing_wave_2d, issue 13): the fluid's own dispersion,
 # against omega^2 = g k tanh(k h) (FORMULAS.md 7.1), no paddle or absorber in the way. The limit 1.35 % is the
 # flume's wavelength limit (2 %) carried through the dispersion relation: d ln(omega) / d ln(k) = c_g / c =

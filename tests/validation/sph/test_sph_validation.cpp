@@ -274,11 +274,19 @@ TEST(SphValidation, DambreakPressure2DArrival) {
   EXPECT_NEAR(r.sim.arrival, r.ref.arrival, 0.15);
 }
 
-// Expected to fail (ctest WILL_FAIL; cases/dambreak_pressure_2d/README.md): at H/dp = 50 the first peak
-// and the plateau are 25-35 % below Buchner's.
+// The known shortfall (cases/dambreak_pressure_2d/README.md): at H/dp = 50 the first peak and the plateau
+// are 25-35 % below Buchner's, outside the +-20 % and +-15 % targets. This test checks that shortfall as it
+// is, so that a missing or crashed run fails it (under WILL_FAIL it passed), and so does a run that meets
+// both targets (then this becomes the plain check it should be).
 TEST(SphValidation, DambreakPressure2DPeakAndPlateau) {
   ASSERT_EQ(read_summary("dambreak_pressure_2d").value("status", ""), "ok") << "run DambreakPressure2DRun first";
   const auto r = dambreak_figures();
-  EXPECT_NEAR(r.sim.peak, r.ref.peak, 0.20 * r.ref.peak);
-  EXPECT_NEAR(r.sim.plateau, r.ref.plateau, 0.15 * r.ref.plateau);
+  ASSERT_TRUE(std::isfinite(r.sim.peak) && std::isfinite(r.sim.plateau) && r.ref.peak > 0 && r.ref.plateau > 0);
+  const double peak_error = r.sim.peak / r.ref.peak - 1, plateau_error = r.sim.plateau / r.ref.plateau - 1;
+  RecordProperty("p1_first_peak_error", std::to_string(peak_error));
+  RecordProperty("p1_plateau_error", std::to_string(plateau_error));
+  const bool targets_met = std::abs(peak_error) <= 0.20 && std::abs(plateau_error) <= 0.15;
+  EXPECT_FALSE(targets_met) << "the peak (" << peak_error << ") and the plateau (" << plateau_error
+                            << ") now meet their targets: make this test the plain check and drop the "
+                               "expected failure from the README";
 }
