@@ -1,6 +1,18 @@
 # Coupled validation cases (issue 4): minutes to tens of minutes each on 2 cores, so they carry the
 # opt-in label `validation_long` and the default test preset leaves them out. Run them with
 # `ctest --preset validation-long` (or `ctest --test-dir build -L validation_long`).
+
+# One coupled job of a case as a ctest fixture: `wavestrike run cases/CASE --out runs/NAME` under a job timeout
+# of JOB_TIMEOUT s (ctest's own is 100 s more), serial (it takes both cores), setting up FIXTURE for the
+# analysis tests that read runs/NAME.
+function(add_coupled_case_run name case label job_timeout fixture)
+  math(EXPR ctest_timeout "${job_timeout} + 100")
+  add_test(NAME coupled_${name}_run
+    COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/${case}
+            --out ${CMAKE_CURRENT_BINARY_DIR}/runs/${name} --timeout ${job_timeout})
+  set_tests_properties(coupled_${name}_run PROPERTIES LABELS ${label} TIMEOUT ${ctest_timeout} RUN_SERIAL TRUE
+    FIXTURES_SETUP ${fixture})
+endfunction()
 foreach(case float_square_half float_square_quarter float_rectangle rising_cylinder/dp_0.100 rising_cylinder/dp_0.050
              rising_cylinder/dp_0.025)
   if(case MATCHES "/")
@@ -85,13 +97,9 @@ endforeach()
 # thresholds given here: the force coefficient F/(rho V^3 t) between von Karman and Wagner and above their
 # midpoint (met: 44.2 against 23.7 and 58.5), and the wetted half-width within 10 % RMS of Wagner's, which is
 # missed (19.4 %: the spray root's pressure peak is not resolved in the particles' pressure noise at dp = 0.01
-# m; docs/notes/issue-12.md): an expected failure (WILL_FAIL) that passes once it is met.
+# m; docs/notes/issue-12.md): an expected failure, matched on the analysis' own FAIL line.
 set(wedge_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/wedge_constant_speed_2d)
-add_test(NAME coupled_wedge_constant_speed_2d_run
-  COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/wedge_constant_speed_2d/case.yaml
-          --out ${wedge_dir} --timeout 600)
-set_tests_properties(coupled_wedge_constant_speed_2d_run PROPERTIES LABELS validation TIMEOUT 700 RUN_SERIAL TRUE
-  FIXTURES_SETUP wedge_constant_speed_2d)
+add_coupled_case_run(wedge_constant_speed_2d wedge_constant_speed_2d/case.yaml validation 600 wedge_constant_speed_2d)
 add_test(NAME coupled_wedge_constant_speed_2d_force_coefficient
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wedge_entry_analysis.py ${wedge_dir} --check-force)
 add_test(NAME coupled_wedge_constant_speed_2d_half_width_error
@@ -140,11 +148,8 @@ endif()
 # fairlead pretension within 2 % of the elastic catenary (Irvine 1981; scripts/moored_body_analysis.py solves
 # it for the fairlead where the run put the body).
 set(box_moored_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/floating_box_moored_still)
-add_test(NAME coupled_floating_box_moored_still_run
-  COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/floating_box_waves_2d/moored_still.yaml
-          --out ${box_moored_dir} --timeout 600)
-set_tests_properties(coupled_floating_box_moored_still_run PROPERTIES LABELS validation TIMEOUT 700 RUN_SERIAL TRUE
-  FIXTURES_SETUP floating_box_moored_still)
+add_coupled_case_run(floating_box_moored_still floating_box_waves_2d/moored_still.yaml validation 600
+  floating_box_moored_still)
 add_test(NAME coupled_floating_box_moored_still_pretension
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis.py
           ${PROJECT_SOURCE_DIR}/cases/floating_box_waves_2d/moored_still.yaml ${box_moored_dir} --level-gauge level
@@ -155,11 +160,7 @@ set_tests_properties(coupled_floating_box_moored_still_pretension PROPERTIES LAB
 # floating_box_waves_2d/case.yaml: the free box in long waves (lambda/B = 21.5), heave RAO within 10 % of 1
 # against the wave measured either side of it (validation_long).
 set(box_waves_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/floating_box_waves_2d)
-add_test(NAME coupled_floating_box_waves_2d_run
-  COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/floating_box_waves_2d/case.yaml
-          --out ${box_waves_dir} --timeout 5000)
-set_tests_properties(coupled_floating_box_waves_2d_run PROPERTIES LABELS validation_long TIMEOUT 5400 RUN_SERIAL TRUE
-  FIXTURES_SETUP floating_box_waves_2d)
+add_coupled_case_run(floating_box_waves_2d floating_box_waves_2d/case.yaml validation_long 5000 floating_box_waves_2d)
 add_test(NAME coupled_floating_box_waves_2d_heave_rao
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis.py
           ${PROJECT_SOURCE_DIR}/cases/floating_box_waves_2d/case.yaml ${box_waves_dir} --wave-gauges g_up,g_down
@@ -174,11 +175,7 @@ foreach(variant case dp_0.75)
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/runs/calm_buoy_2d_${variant})
   # dp 1.5 m takes about 4 min on the 2 cores: over the default suite's minute, so validation_long as well
   set(label validation_long)
-  add_test(NAME coupled_calm_buoy_2d_${variant}_run
-    COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/calm_buoy_2d/${variant}.yaml --out ${dir}
-            --timeout 5000)
-  set_tests_properties(coupled_calm_buoy_2d_${variant}_run PROPERTIES LABELS ${label} TIMEOUT 5400 RUN_SERIAL TRUE
-    FIXTURES_SETUP calm_buoy_2d_${variant})
+  add_coupled_case_run(calm_buoy_2d_${variant} calm_buoy_2d/${variant}.yaml ${label} 5000 calm_buoy_2d_${variant})
   foreach(figure draft_error:0.01 fairlead_tension_error:0.02 particles_through_structure:0)
     string(REGEX REPLACE ":.*" "" fname ${figure})
     add_test(NAME coupled_calm_buoy_2d_${variant}_${fname}
@@ -202,11 +199,7 @@ set_tests_properties(coupled_calm_buoy_2d_case_draft_error PROPERTIES
 # growing with the skin's plastic deformation; docs/notes/issue-12.md, Session 3): an expected failure that
 # matches the script's own FAIL line, so a crash still fails.
 set(subfloor_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.05)
-add_test(NAME coupled_subfloor_drop_dp0.05_run
-  COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/subfloor_drop/dp_0.05.yaml
-          --out ${subfloor_dir} --timeout 1200)
-set_tests_properties(coupled_subfloor_drop_dp0.05_run PROPERTIES LABELS validation_long TIMEOUT 1300 RUN_SERIAL TRUE
-  FIXTURES_SETUP subfloor_drop_dp0.05)
+add_coupled_case_run(subfloor_drop_dp0.05 subfloor_drop/dp_0.05.yaml validation_long 1200 subfloor_drop_dp0.05)
 add_test(NAME coupled_subfloor_drop_dp0.05_particles_through_structure
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py ${subfloor_dir}
           --only particles_through_structure)
@@ -220,11 +213,7 @@ set_tests_properties(coupled_subfloor_drop_dp0.05_energy_balance PROPERTIES
 # The 4 cm and 3 cm drops (~2 and ~3.5 min on the shared 2 cores) and the paper's convergence check: their
 # CFC 180 peaks within 10 % of each other (met: 129.2 g and 128.2 g, 0.8 %).
 foreach(dp 0.04 0.03)
-  add_test(NAME coupled_subfloor_drop_dp${dp}_run
-    COMMAND $<TARGET_FILE:wavestrike> run ${PROJECT_SOURCE_DIR}/cases/subfloor_drop/dp_${dp}.yaml
-            --out ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp${dp} --timeout 2400)
-  set_tests_properties(coupled_subfloor_drop_dp${dp}_run PROPERTIES LABELS validation_long TIMEOUT 2500 RUN_SERIAL TRUE
-    FIXTURES_SETUP subfloor_drop_fine)
+  add_coupled_case_run(subfloor_drop_dp${dp} subfloor_drop/dp_${dp}.yaml validation_long 2400 subfloor_drop_fine)
 endforeach()
 add_test(NAME coupled_subfloor_drop_peak_agreement_4cm_3cm
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py
