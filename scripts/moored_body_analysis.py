@@ -36,6 +36,7 @@ import numpy as np
 import yaml
 from scipy.optimize import brentq, fsolve
 
+from figure_checks import check_requirements
 
 def read_history(path):
     with open(path) as f:
@@ -214,14 +215,7 @@ def main():
 
     for k, val in figures.items():
         print(f"{k} = {val:+.5f}")
-    failed = []
-    for req in args.require:
-        key, limit = req.split(":")
-        value = figures.get(key, float("nan"))
-        ok = math.isfinite(value) and abs(value) <= float(limit)
-        print(f"check {key}: |{value:+.5f}| <= {float(limit)}: {'pass' if ok else 'FAIL'}")
-        if not ok:
-            failed.append(key)
+    failed = check_requirements(figures, args.require, digits=5)
     out = args.json or os.path.join(args.run, "moored_body.json")
     with open(out, "w") as f:
         json.dump({"figures": figures, "lines": rows, "window_s": [t0, t1]}, f, indent=1)

@@ -24,6 +24,7 @@ import sys
 import numpy as np
 import yaml
 
+from figure_checks import check_requirements
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -85,14 +86,7 @@ def main():
     print(f"period_error = {figures['period_error']:+.4f}")
     print(f"decay_rate = {decay:.4f} 1/s (viscous theory 2 nu k^2 = {figures['theory_decay_rate']:.4f} 1/s, "
           f"nu = alpha h c0 / 8 = {nu:.2e} m^2/s)")
-    failed = []
-    for req in args.require:
-        name, limit = req.split(":")
-        value = figures[name]
-        ok = math.isfinite(value) and abs(value) <= float(limit)
-        print(f"check {name}: |{value:+.4f}| <= {float(limit)}: {'pass' if ok else 'FAIL'}")
-        if not ok:
-            failed.append(name)
+    failed = check_requirements(figures, args.require)
     if failed:
         sys.exit(1)
 

@@ -28,6 +28,7 @@ import sys
 import numpy as np
 import yaml
 
+from figure_checks import check_requirements
 
 def wave_number(omega, depth, g):
     k = max(omega * omega / g, omega / math.sqrt(g * depth))
@@ -180,14 +181,7 @@ def main():
                 "second_harmonic_free_over_bound"):
         print(f"{key} = {figures[key]:+.4f}")
 
-    failed = []
-    for req in args.require:
-        name, limit = req.split(":")
-        value = figures[name]
-        ok = math.isfinite(value) and abs(value) <= float(limit)
-        print(f"check {name}: |{value:+.4f}| <= {float(limit)}: {'pass' if ok else 'FAIL'}")
-        if not ok:
-            failed.append(name)
+    failed = check_requirements(figures, args.require)
 
     if not args.no_plot:
         import matplotlib

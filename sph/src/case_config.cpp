@@ -38,10 +38,9 @@ Shape parse_shape(const CaseNode& item, int dim, std::initializer_list<const cha
 void resolve_tank_layers(Shape& s, SphCase& c, const std::string& where) {
   for (Shape& part : s.parts) resolve_tank_layers(part, c, where);
   if (s.kind != Shape::Kind::tank) return;
-  const int needed = static_cast<int>(std::ceil(2 * c.h_over_dp - 1e-9));
   if (s.layers == 0) {
-    s.layers = std::max(3, needed);
-  } else if (s.layers < needed) {
+    s.layers = c.default_wall_layers();
+  } else if (s.layers < c.support_layers()) {
     c.warnings.push_back(fmt::format("{}: tank layers {} make the wall {} dp deep, less than the kernel support "
                                      "2h = {:g} dp: particles at the wall see a truncated kernel",
                                      where, s.layers, s.layers, 2 * c.h_over_dp));
@@ -426,8 +425,6 @@ SphCase parse_sph_case(const CaseNode& root) {
   c.kernel = k == "wendland_c2" ? KernelType::wendland_c2 : KernelType::cubic_spline;
   c.dp = num.real("particle_spacing", Bounds::positive());
   c.h_over_dp = num.real_or("h_over_dp", 1.3, Bounds::closed(1.0, 2.5));
-  // Boundary particles fill the body as deep as the kernel's support (3 layers at least).
-  c.interface_layers = std::max(3, static_cast<int>(std::ceil(2 * c.h_over_dp - 1e-9)));
   // Stability limit of the time step dt = cfl min(h / (c0 + |v|max), sqrt(h / |a|max)) (Solver::stable_time_step).
   // Monaghan (1992, ARA&A 30, sec. 10) bounds the force criterion at 0.25 sqrt(h/|f|) and the Courant one at
   // 0.4 h/(c + ...); one cfl scales both here, so 0.25 is where both hold. Measured with this scheme (two-step
@@ -477,6 +474,7 @@ SphCase parse_sph_case(const CaseNode& root) {
     c.domain_given = true;
   }
   c.fluid = parse_shape_list(geo, "fluid", dim);
+  for (Shape& f : c.fluid) resolve_tank_layers(f, c, fmt::format("{}:{}: geometry.fluid", geo.file(), geo.line()));
   if (geo.has("walls")) {
     for (const CaseNode& w : geo.sequence("walls")) {
       WallRegion r;

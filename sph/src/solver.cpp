@@ -333,7 +333,7 @@ void Solver<D>::update_boundary_particles() {
   };
   if (layout_.nodes.empty()) {
     // The first window: build the particles on the nodes and compute the rates with them in the sums.
-    layout_ = boundary_particle_layout<D>(nodes.x, c_.dp, c_.interface_layers);
+    layout_ = boundary_particle_layout<D>(nodes.x, c_.dp, c_.default_wall_layers());
     if (layout_.nodes.empty()) throw std::invalid_argument("interface: boundary_particles: no boundary particle fits the body");
     const std::size_t n0 = p_.size();
     boundary_id0_ = 0;

@@ -80,8 +80,8 @@ TEST(Geometry, TankLayersReachTheKernelSupport) {
   };
   EXPECT_EQ(load(tank_case("2.0", "")).walls.at(0).shape.layers, 4);
   EXPECT_EQ(load(tank_case("1.3", "")).walls.at(0).shape.layers, 3);
-  EXPECT_EQ(load(tank_case("2.0", "")).interface_layers, 4);
-  EXPECT_EQ(load(tank_case("1.3", "")).interface_layers, 3);
+  EXPECT_EQ(load(tank_case("2.0", "")).default_wall_layers(), 4);
+  EXPECT_EQ(load(tank_case("1.3", "")).default_wall_layers(), 3);
   EXPECT_TRUE(load(tank_case("1.3", ", layers: 3")).warnings.empty());
   const SphCase thin = load(tank_case("2.0", ", layers: 3"));
   EXPECT_EQ(thin.walls.at(0).shape.layers, 3);

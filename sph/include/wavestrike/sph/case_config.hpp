@@ -3,7 +3,9 @@
 // validated on load; errors are common::CaseError naming the file, line and key. The schema is
 // documented in sph/README.md.
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -165,13 +167,17 @@ struct SphCase {
   std::vector<ProbeMetricSpec> probe_metrics;
   ContactSettings contact;  ///< particle-node contact (coupled runs)
   InterfaceModel interface_model = InterfaceModel::contact_potential;
-  int interface_layers = 3;  ///< layers of boundary particles inside the body: max(3, ceil(2h/dp)), as deep as the support
   ContactCapacity contact_capacity;  ///< what the contact layer can hold (when contact.enabled)
   /// Settings that load but may fail at run time (printed by --check and at the start of a run).
   std::vector<std::string> warnings;
   bool coupled = false;     ///< the case has a `structure:` section: run under the coupler
 
   Real h() const { return h_over_dp * dp; }
+  /// Particle layers that reach the kernel's support 2h: ceil(2h/dp).
+  int support_layers() const { return static_cast<int>(std::ceil(2 * h_over_dp - 1e-9)); }
+  /// Layers of a wall (tank or boundary particles) not given in the case: as deep as the support, and at
+  /// least the 3 that the 2D validation cases were run with.
+  int default_wall_layers() const { return std::max(3, support_layers()); }
   Real gravity_magnitude() const;
 };
 
