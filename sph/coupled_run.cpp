@@ -152,6 +152,14 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     bool ends_relaxation;  // the relaxation's last row: its force and energy are the relaxed state's
   };
   std::optional<PendingRow> pending_row;
+  // The contact layer's measured gap (Solver::contact_gap_statistics) over the output times of each
+  // phase: the spread of the stand-off a user reads to judge the potential (issue 11).
+  struct GapRange {
+    std::size_t samples = 0;
+    double p05_min = 1e300, p95_max = 0, median_sum = 0, min = 1e300, max = 0;
+  };
+  std::array<GapRange, 2> gap_range{};  // relaxation, transient
+  const bool report_gap = c.contact.enabled && c.interface_model == InterfaceModel::contact_potential;
   Vec<D> sent_total = Vec<D>::Zero();  // total force sent in the last window (the final row's force)
   // The relaxation's end state, reported so that a user sees whether it converged: the fluid's kinetic
   // energy against its largest value in the relaxation, and the contact force on the (held) structure.
@@ -274,6 +282,18 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     const auto& pp = solver->particles();
     for (std::size_t i = 0; i < pp.size(); ++i)
       if (pp.is_fluid(i)) momentum += pp.mass[i] * pp.v[i];
+    if (report_gap) {
+      const auto g = solver->contact_gap_statistics();
+      if (g.particles > 0) {
+        GapRange& r = gap_range[phase == Phase::relaxation ? 0 : 1];
+        ++r.samples;
+        r.p05_min = std::min<double>(r.p05_min, g.p05);
+        r.p95_max = std::max<double>(r.p95_max, g.p95);
+        r.median_sum += g.median;
+        r.min = std::min<double>(r.min, g.min);
+        r.max = std::max<double>(r.max, g.max);
+      }
+    }
     pending_row = PendingRow{sim->history_values(),
                              {phase == Phase::relaxation ? 0.0 : 1.0, 0.0, 0.0, 0.0, work_total, momentum[0],
                               momentum[1], D == 3 ? momentum[D - 1] : 0.0, 0.0},
@@ -301,6 +321,23 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     s["compute_s"] = part.compute_seconds();
     s["contact_work_fluid"] = work_total;
     s["contact_stiffness"] = c.contact.stiffness;
+    if (report_gap) {
+      nlohmann::json gaps;
+      for (int k = 0; k < 2; ++k) {
+        const GapRange& r = gap_range[k];
+        if (r.samples == 0) continue;
+        gaps[k == 0 ? "relaxation" : "transient"] = {
+            {"samples", r.samples}, {"p05_min", r.p05_min}, {"median_mean", r.median_sum / r.samples},
+            {"p95_max", r.p95_max}, {"min", r.min}, {"max", r.max}};
+        spdlog::info("contact gap ({}; particles within {} dp of a node): nearest node at {:.3g}-{:.3g} dp (5-95 %), "
+                     "median {:.3g} dp, over {} output times",
+                     k == 0 ? "relaxation" : "transient", Solver<D>::ContactGapStatistics::kFirstLayer, r.p05_min,
+                     r.p95_max, r.median_sum / r.samples, r.samples);
+      }
+      gaps["unit"] = "dp";
+      gaps["scaling"] = c.contact.scale_with_pressure ? "pressure" : "constant";
+      s["contact_gap"] = gaps;
+    }
     if (crossing.active()) {
       // Issue 12: no particle may pass through a structure (0 is the reference, exactly).
       const auto n = crossing.total();

@@ -24,7 +24,7 @@ geometry:
   walls:
     - tank: {min: [0, 0], max: [0.6, 0.45], layers: 3}
 relaxation:
-  damping: 10              # [1/s], fluid damping during the coupled relaxation
+  damping: 5              # [1/s], fluid damping during the coupled relaxation (validated at 5; stated as 10 before the damping fix)
 contact:
   # K from the contact layer (contact.gap): a particle next to a flat wall is held 0.75 dp from it at
   # the mean hydrostatic pressure on the wetted faces. The gap was set once, on the flat relaxed draft of

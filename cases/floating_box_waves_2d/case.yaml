@@ -20,7 +20,7 @@ numerics:
 motions:
   paddle: {type: piston_wave, wave: regular, depth: 0.4, height: 0.04, period: 1.2, order: 2, ramp: 2.4}
 damping_zones:
-  - {from: [3.872, 0], to: [5.808, 0], strength: 5.0}
+  - {from: [3.872, 0], to: [5.808, 0], strength: 2.5}   # [1/s] (validated at 2.5; stated as 5 before the damping fix of issue 11)
 geometry:
   domain: {min: [-0.3, -0.1], max: [6.0, 0.8]}
   fluid:
@@ -35,7 +35,7 @@ probes:
   - {name: g_up, type: wave_gauge, position: [1.931], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
   - {name: g_down, type: wave_gauge, position: [2.899], z_min: 0.0, z_max: 0.7, still_water_level: 0.4, interval: 0.02}
 relaxation:
-  damping: 10
+  damping: 5               # [1/s] (validated at 5; stated as 10 before the damping fix of issue 11)
 contact:
   # the floats' contact layer (gap 0.75 dp, n = 12; docs/notes/issue-4.md); wetted faces at draft 45 mm ~ 330 Pa
   exponent: 12

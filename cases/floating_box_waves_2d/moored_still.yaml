@@ -27,7 +27,7 @@ probes:
   # the water level away from the body (draft_error)
   - {name: level, type: wave_gauge, position: [0.08], z_min: 0.0, z_max: 0.45, still_water_level: 0.3, interval: 0.01}
 relaxation:
-  damping: 10              # [1/s], fluid damping during the coupled relaxation
+  damping: 5              # [1/s], fluid damping during the coupled relaxation (validated at 5; stated as 10 before the damping fix)
 contact:
   # the floats' contact layer (cases/float_*: gap 0.75 dp, n = 12, calibrated once on a flat draft,
   # docs/notes/issue-4.md); mean hydrostatic pressure on the wetted faces at draft 52 mm: ~380 Pa

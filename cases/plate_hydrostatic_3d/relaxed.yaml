@@ -30,7 +30,7 @@ geometry:
     - box: {min: [0, -0.15, -0.15], max: [1, 0, 1.1]}
     - box: {min: [0, 1, -0.15], max: [1, 1.15, 1.1]}
 relaxation:
-  damping: 30              # [1/s], fluid damping during the coupled relaxation (acoustic mode: omega = 70 1/s)
+  damping: 15              # [1/s], fluid damping during the coupled relaxation (validated at 15; stated as 30 before the damping fix) (acoustic mode: omega = 70 1/s)
 contact:
   # the particles next to the plate held 0.75 dp from its nodes at rho g H = 9810 Pa
   exponent: 12

@@ -25,7 +25,7 @@ geometry:
   walls:
     - tank: {min: [0, 0], max: [6, 10], layers: 3}
 relaxation:
-  damping: 10              # [1/s], fluid damping during the coupled relaxation (cylinder held)
+  damping: 5              # [1/s], fluid damping during the coupled relaxation (validated at 5; stated as 10 before the damping fix) (cylinder held)
 contact:
   # K from the contact layer (contact.gap), as for the floats: a particle next to a flat wall is held
   # 0.75 dp from it at the hydrostatic pressure at the cylinder's centre depth, rho g 5 m = 49 kPa

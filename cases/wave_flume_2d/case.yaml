@@ -18,7 +18,7 @@ numerics:
 motions:
   paddle: {type: piston_wave, wave: regular, depth: 0.4, height: 0.06, period: 1.2, order: 2, ramp: 2.4}
 damping_zones:
-  - {from: [8.7, 0], to: [10.6, 0], strength: 5.0}
+  - {from: [8.7, 0], to: [10.6, 0], strength: 2.5}   # [1/s] (validated at 2.5; stated as 5 before the damping fix of issue 11)
 geometry:
   domain: {min: [-0.3, -0.1], max: [10.8, 0.8]}
   fluid:

@@ -586,6 +586,7 @@ SphCase parse_sph_case(const CaseNode& root) {
     // A layer too soft for the pressure lets particles through the structure (contact_layer_capacity).
     const ContactCapacity cap = contact_layer_capacity(c.kernel, c.dim, c.h(), c.dp, c.contact);
     c.contact_capacity = cap;
+    c.contact.guard_distance = c.contact.scale_with_pressure ? cap.peak_distance : 0;
     if (c.contact.stiffness_from_gap() && c.contact.gap * c.dp <= cap.peak_distance)
       root.map("contact").fail(
           "gap", fmt::format("{:g} dp is not beyond the peak of the contact force at {:.3g} dp (exponent {:g}, h = {:g} "
@@ -601,7 +602,7 @@ SphCase parse_sph_case(const CaseNode& root) {
       hi = std::max(hi, b[dim - 1]);
     }
     const Real p_bottom = c.rho0 * c.gravity_magnitude() * std::max<Real>(0, hi - lo);
-    if (p_bottom > cap.max_pressure)
+    if (p_bottom > cap.max_pressure && !c.contact.scale_with_pressure)  // scaled: the capacity grows with p
       c.warnings.push_back(fmt::format(
           "contact: the layer holds at most {:.4g} Pa (the peak of the contact force, at {:.3g} dp), less than the "
           "hydrostatic pressure rho0 g H = {:.4g} Pa at the bottom of the water: particles pass through any part of "

@@ -255,6 +255,7 @@ void Solver<D>::compute_rates() {
     wall_pressure_pass(k);
     fluid_rate_pass(k);
     contact_added_.clear();
+    contact_r_.clear();
     if (!layout_.nodes.empty()) boundary_force_pass(k);
     if (nodes_ && c_.contact.enabled && !boundary_model()) contact_pass(k);
   });
@@ -283,10 +284,12 @@ void Solver<D>::contact_pass(const K& kernel) {
         const Real r = std::sqrt(r2);
         const Real w = kernel.value(r);
         // -grad_i W = -F dx points away from the node (F < 0).
-        const Vec<D> fi = potential(volume_of_[i], nodes.volume[j], w, kernel.grad_factor(r)) * dx;
+        const Vec<D> fi = (potential(volume_of_[i], nodes.volume[j], w, kernel.grad_factor(r)) *
+                           c_.contact.stiffness_factor(p_.p[i], r)) * dx;
         const Vec<D> da = fi / p_.mass[i];
         p_.a[i] += da;
         contact_added_.emplace_back(i, da);
+        contact_r_.push_back(static_cast<Real>(r));
         fj -= fi;
       }
     nodes.force[j] = fj;
@@ -298,6 +301,29 @@ double Solver<D>::contact_work(Real dt) const {
   double w = 0;
   for (const auto& [i, da] : contact_added_) w += p_.mass[i] * da.dot(dt * p_.v[i] + 0.5 * dt * dt * p_.a[i]);
   return w;
+}
+
+template <int D>
+typename Solver<D>::ContactGapStatistics Solver<D>::contact_gap_statistics() const {
+  // Nearest node per particle: sort the pairs by particle, keep each particle's smallest distance.
+  std::vector<std::pair<std::uint32_t, Real>> pairs(contact_added_.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) pairs[k] = {contact_added_[k].first, contact_r_[k]};
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<Real> gaps;
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if ((k == 0 || pairs[k].first != pairs[k - 1].first) && pairs[k].second < ContactGapStatistics::kFirstLayer * c_.dp)
+      gaps.push_back(pairs[k].second / c_.dp);
+  ContactGapStatistics g;
+  g.particles = gaps.size();
+  if (gaps.empty()) return g;
+  std::sort(gaps.begin(), gaps.end());
+  auto quantile = [&](Real q) { return gaps[static_cast<std::size_t>(std::lround(q * static_cast<Real>(gaps.size() - 1)))]; };
+  g.min = gaps.front();
+  g.p05 = quantile(0.05);
+  g.median = quantile(0.5);
+  g.p95 = quantile(0.95);
+  g.max = gaps.back();
+  return g;
 }
 
 template <int D>
@@ -315,6 +341,7 @@ void Solver<D>::update_contact() {
   }
   for (const auto& [i, da] : contact_added_) p_.a[i] -= da;
   contact_added_.clear();
+  contact_r_.clear();
   if (nodes_ && c_.contact.enabled) with_kernel<D>(c_.kernel, h_, [&](const auto& k) { contact_pass(k); });
   check_state_and_update_dt();
 }
@@ -626,14 +653,17 @@ void Solver<D>::step(std::int64_t dt_ticks) {
   const bool euler = dt_prev_ <= 0 || (clock_.step() + 1) % kEulerInterval == 0;
   const Real span = euler ? dt : dt_prev_ + dt;
   const Real half_dt2 = 0.5 * dt * dt;
-  const Real damp = damping_ > 0 ? std::exp(-damping_ * dt) : 1.0;  // relaxation: unconditionally stable
+  // Damping (relaxation, wave absorbers) multiplies v^{n+1} by exp(-c span): the two-step Verlet takes
+  // v^{n+1} from v^{n-1} over span = dt_prev + dt, so damping over dt alone would apply the rate c/2
+  // (docs/notes/issue-11.md). Unconditionally stable for any c dt.
+  const Real damp = damping_ > 0 ? std::exp(-damping_ * span) : 1.0;
   const auto& zones = c_.damping_zones;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p_.is_fluid(i)) continue;
     const Vec<D> v_n = p_.v[i];
     const Real rho_n = p_.rho[i];
-    // Wave absorbers (case_config.hpp DampingZone): exp(-strength xi^2 dt) where x^n lies in a zone.
+    // Wave absorbers (case_config.hpp DampingZone): exp(-strength xi^2 span) where x^n lies in a zone.
     Real damp_i = damp;
     for (const DampingZone& z : zones) {
       Real along = 0, len2 = 0;
@@ -644,7 +674,7 @@ void Solver<D>::step(std::int64_t dt_ticks) {
       }
       if (along <= 0) continue;
       const Real xi = std::min<Real>(along / len2, 1);
-      damp_i *= std::exp(-z.strength * xi * xi * dt);
+      damp_i *= std::exp(-z.strength * xi * xi * span);
     }
     p_.x[i] += dt * v_n + half_dt2 * p_.a[i];
     p_.v[i] = ((euler ? v_n : p_.v_prev[i]) + span * p_.a[i]) * damp_i;

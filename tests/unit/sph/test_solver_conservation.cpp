@@ -219,7 +219,10 @@ TEST(SolverConservation, InitialHydrostaticMass2D) {
 // of the two leapfrog chains loses exp(-c dt) per 2 dt: the velocity decays at c/2, not at the stated c (the FE's relaxation damps at c). This checks the
 // known shortfall; the fix, exp(-c (dt_prev + dt)) on the Verlet steps, waits for the float cases to be
 // re-validated with it (their relaxation durations were set at today's rate).
-TEST(SolverRelaxation, DampingRateIsAboutHalfTheStatedRate) {
+namespace {
+// One free particle, no forces (no gravity, nothing within its support): every velocity change is the
+// damping's. Returns the measured decay rate -ln(v/v0)/t over `steps` steps of 1e-4 s.
+double measured_free_particle_damping(const std::string& extra_yaml, double relaxation_rate) {
   const std::string text = R"(
 name: damping
 dimension: 2
@@ -230,23 +233,38 @@ geometry:
   domain: {min: [-0.1, -0.1], max: [0.1, 0.1]}
   fluid:
     - box: {min: [0, 0], max: [0.01, 0.01]}
-)";
+)" + extra_yaml;
   const SphCase c = parse_sph_case(CaseNode::load_string(text, "damping.yaml"));
   Solver<2> s(c, build_particles<2>(c));
-  ASSERT_EQ(s.particles().size(), 1u);
-  s.mutable_particles().v[0] = Vec<2>(1.0, 0.0);
-  s.mutable_particles().v_prev[0] = Vec<2>(1.0, 0.0);
-  const double rate = 10.0;
-  s.set_damping(rate);
+  EXPECT_EQ(s.particles().size(), 1u);
+  // A slow drift (1 mm/s over 0.04 s: 0.04 mm) keeps the particle inside its zone.
+  s.mutable_particles().v[0] = Vec<2>(1e-3, 0.0);
+  s.mutable_particles().v_prev[0] = Vec<2>(1e-3, 0.0);
+  if (relaxation_rate > 0) s.set_damping(relaxation_rate);
   const std::int64_t dt = SimClock::to_ticks_nearest(1e-4);
   const int steps = 400;
   const int threads_before = omp_get_max_threads();
   omp_set_num_threads(1);  // one particle: the parallel regions' start-up would be the whole cost
   for (int k = 0; k < steps; ++k) s.step(dt);
   omp_set_num_threads(threads_before);
-  const double t = steps * 1e-4;
-  const double measured = -std::log(s.particles().v[0][0]) / t;
-  // Per two steps the velocity falls by exp(-c dt): rate c/2 (the Euler step every kEulerInterval steps only
-  // hands one chain's value to the other; measured 0.5005 c over 2000 steps).
-  EXPECT_NEAR(measured / rate, 0.5, 0.01) << "measured damping rate " << measured << " 1/s for c = " << rate;
+  return -std::log(s.particles().v[0][0] / 1e-3) / (steps * 1e-4);
+}
+}  // namespace
+
+// The relaxation damping decays a free particle's velocity as exp(-c t), the rate the case states. The
+// two-step Verlet takes v^{n+1} from v^{n-1}, so the factor must span both steps: exp(-c dt) per step
+// gave c/2 (0.5005 c measured before the fix, docs/notes/issue-11.md).
+TEST(SolverRelaxation, DampingDecaysAtTheStatedRate) {
+  const double rate = 10.0;
+  const double measured = measured_free_particle_damping("", rate);
+  EXPECT_NEAR(measured / rate, 1.0, 0.01) << "measured damping rate " << measured << " 1/s for c = " << rate;
+}
+
+// A particle at the far end of a damping zone (xi = 1) decays at the zone's strength, exp(-beta t).
+TEST(SolverRelaxation, DampingZoneDecaysAtItsStrengthAtTheFarEnd) {
+  const double beta = 4.0;
+  // The zone runs from x = -0.1 to x = 0.005: the particle (x = 0.005) sits at its end, xi = 1.
+  const double measured = measured_free_particle_damping(
+      "damping_zones:\n  - {from: [-0.1, 0], to: [0.005, 0], strength: 4.0}\n", 0.0);
+  EXPECT_NEAR(measured / beta, 1.0, 0.01) << "measured zone damping " << measured << " 1/s for strength " << beta;
 }

@@ -27,6 +27,25 @@ struct ContactSettings {
   /// flat, densely noded wall is held at the fluid pressure `design_pressure` (contact_stiffness_for_gap).
   Real gap = 0, design_pressure = 0;
   bool stiffness_from_gap() const { return gap > 0; }
+  /// `scaling: pressure` (needs gap and design_pressure): each particle's K is K max(p_i, pressure_floor) /
+  /// design_pressure, so that the layer holds every particle at the gap whatever its pressure (a flat,
+  /// densely noded wall: K F(d) = p dp^(D-1) has the root d = gap at every p). With one K for all, the gap
+  /// spreads with depth (issue 11: 0.74 / 0.31 / 0.20 dp over 25-400 Pa for n = 4 / 8 / 12), and a float
+  /// rides on a layer that is thicker where the pressure is low.
+  bool scale_with_pressure = false;
+  /// [Pa] the floor of the scaled pressure: near the free surface p -> 0 would leave no contact at all
+  /// (default design_pressure / 10).
+  Real pressure_floor = 0;
+  /// [m] the penetration guard: a particle closer to a node than this (the peak of the layer's force,
+  /// contact_layer_capacity) gets at least the unscaled K, so a low-pressure particle driven into the
+  /// unstable part of the layer is still pushed back with the design stiffness. Set by the case parser.
+  Real guard_distance = 0;
+  /// The factor on K for a particle of pressure p (1 without scaling).
+  Real stiffness_factor(Real p, Real r) const {
+    if (!scale_with_pressure) return 1;
+    const Real f = (p > pressure_floor ? p : pressure_floor) / design_pressure;
+    return r < guard_distance && f < 1 ? 1 : f;
+  }
 };
 
 /// Parses the top-level `contact:` section (K, n, dp_avg; or n, dp_avg, gap, design_pressure) if present.

@@ -109,6 +109,15 @@ class Solver {
   /// Work [J] that the contact forces of the current state will do on the particles over a step of dt:
   /// sum_i f_i . (dt v_i + dt^2/2 a_i), the displacement the next step gives each particle.
   double contact_work(Real dt) const;
+  /// The contact layer as the last contact pass left it: for every particle within kFirstLayer dp of an
+  /// interface node, its distance to the nearest node [dp], and quantiles over those particles. With
+  /// nodes at dp/4 on a flat wall the nearest node is at most 1.4 % farther than the wall at 0.75 dp.
+  struct ContactGapStatistics {
+    static constexpr Real kFirstLayer = 1.5;  ///< [dp] the second layer sits at gap + 0.87 dp or more
+    std::size_t particles = 0;
+    Real min = 0, p05 = 0, median = 0, p95 = 0, max = 0;  ///< [dp]
+  };
+  ContactGapStatistics contact_gap_statistics() const;
 
   /// Boundary particles of the structure (`interface: boundary_particles`): their count (0 until the
   /// first update_contact() with the nodes builds them) and their layout on the interface nodes.
@@ -165,6 +174,7 @@ class Solver {
   /// Contact accelerations added by the last contact pass (particle index, delta a), so that
   /// update_contact() can replace them without recomputing the fluid rates.
   std::vector<std::pair<std::uint32_t, Vec<D>>> contact_added_;
+  std::vector<Real> contact_r_;  ///< the pair distance of each contact_added_ entry [m]
   // Boundary particles (interface: boundary_particles): the layout on the nodes, the id of the first
   // one (they follow the case's particles), the current index of each (by layout index, after each
   // sort), their velocity at the last window (for the body's acceleration) and the fluid's force on them.
