@@ -42,6 +42,8 @@ ap.add_argument("--launcher", help="the wavestrike launcher (default: BUILD/bin/
 ap.add_argument("--job-timeout", type=int, help="passed to `wavestrike run --timeout` [s]")
 ap.add_argument("--interface", choices=["contact_potential", "boundary_particles"],
                 help="the case copies' interface model (default: the case's own)")
+ap.add_argument("--contact-scaling", choices=["constant", "pressure"],
+                help="the case copies' contact.scaling (default: the case's own; pressure: K from each particle's pressure)")
 ap.add_argument("--check-moment", type=float, metavar="TOL_NM",
                 help="exit 1 unless every held run's moment is Archimedes' within TOL_NM [N m/m]")
 ap.add_argument("--expect-moment-miss", action="store_true",
@@ -139,6 +141,9 @@ def case_copy(dp, theta):
     s = one(r"(relaxation:\s*\{duration:\s*)[0-9.eE+-]+", rf"\g<1>{args.relaxation:g}", s, "coupling relaxation duration")
     s = one(r"^(\s*)probes:\n", r"\1probes:\n\1  - {name: moment, body: float, quantity: interface_moment}\n", s, "probes")
     s = one(r"^name:\s*(\S+)", rf"name: \1_held_{theta:g}deg_dp{dp:g}", s, "name")
+    if args.contact_scaling:
+        s = re.sub(r"^\s*scaling:.*\n", "", s, flags=re.M)
+        s = one(r"^(\s*)(design_pressure:.*\n)", rf"\1\2\1scaling: {args.contact_scaling}\n", s, "contact design_pressure")
     if args.interface:
         s = re.sub(r"^interface:.*\n", "", s, flags=re.M)
         s = one(r"^(structure:)", rf"interface: {args.interface}\n\1", s, "structure section")

@@ -587,6 +587,7 @@ SphCase parse_sph_case(const CaseNode& root) {
     const ContactCapacity cap = contact_layer_capacity(c.kernel, c.dim, c.h(), c.dp, c.contact);
     c.contact_capacity = cap;
     c.contact.guard_distance = c.contact.scale_with_pressure ? cap.peak_distance : 0;
+    if (c.contact.scale_with_pressure && !(c.contact.pressure_filter > 0)) c.contact.pressure_filter = 100 * c.h() / c.c0;
     if (c.contact.stiffness_from_gap() && c.contact.gap * c.dp <= cap.peak_distance)
       root.map("contact").fail(
           "gap", fmt::format("{:g} dp is not beyond the peak of the contact force at {:.3g} dp (exponent {:g}, h = {:g} "

@@ -9,7 +9,7 @@ ContactSettings parse_contact(const common::CaseNode& root, Real dp) {
   ContactSettings s;
   auto c = root.optional_map("contact");
   if (!c) return s;
-  c->allow_keys({"stiffness", "exponent", "dp_avg", "gap", "design_pressure", "scaling", "pressure_floor"});
+  c->allow_keys({"stiffness", "exponent", "dp_avg", "gap", "design_pressure", "scaling", "pressure_floor", "pressure_filter"});
   s.enabled = true;
   if (c->has("gap") || c->has("design_pressure")) {
     if (c->has("stiffness")) c->fail("stiffness", "give 'stiffness' or 'gap' and 'design_pressure', not both");
@@ -23,10 +23,12 @@ ContactSettings parse_contact(const common::CaseNode& root, Real dp) {
   s.scale_with_pressure = c->choice_or("scaling", "constant", {"constant", "pressure"}) == "pressure";
   if (s.scale_with_pressure && !s.stiffness_from_gap())
     c->fail("scaling", "'pressure' scales the K of gap and design_pressure: give those instead of stiffness");
-  if (c->has("pressure_floor") && !s.scale_with_pressure)
-    c->fail("pressure_floor", "only with scaling: pressure");
-  if (s.scale_with_pressure)
+  if ((c->has("pressure_floor") || c->has("pressure_filter")) && !s.scale_with_pressure)
+    c->fail(c->has("pressure_floor") ? "pressure_floor" : "pressure_filter", "only with scaling: pressure");
+  if (s.scale_with_pressure) {
     s.pressure_floor = c->real_or("pressure_floor", 0.1 * s.design_pressure, common::Bounds::positive());
+    if (c->has("pressure_filter")) s.pressure_filter = c->real("pressure_filter", common::Bounds::positive());
+  }
   return s;
 }
 

@@ -191,6 +191,7 @@ void Solver<D>::sort_by_cell() {
   permute(p_.kind);
   permute(p_.motion);
   permute(p_.id);
+  if (contact_p_.size() == p_.size()) permute(contact_p_);
   // p is recomputed from rho after every sort, so it needs no permutation.
   if (!layout_.nodes.empty()) map_boundary_indices();
 }
@@ -272,6 +273,8 @@ void Solver<D>::contact_pass(const K& kernel) {
   const Real n = c_.contact.exponent;
   const Real w_ref = kernel.value(c_.contact.dp_avg);
   const physics::ContactPotential potential{c_.contact.stiffness * n / std::pow(w_ref, n), n};
+  const bool scaled = c_.contact.scale_with_pressure;
+  if (scaled && contact_p_.size() != p_.size()) contact_p_ = p_.p;  // the filter starts from the pressure now
   for (std::size_t j = 0; j < nodes.size(); ++j) {
     const Vec<D> xj = nodes.x[j];
     if (!cells_.inside(xj)) continue;  // no fluid can be within 2h of a node outside the domain
@@ -285,7 +288,7 @@ void Solver<D>::contact_pass(const K& kernel) {
         const Real w = kernel.value(r);
         // -grad_i W = -F dx points away from the node (F < 0).
         const Vec<D> fi = (potential(volume_of_[i], nodes.volume[j], w, kernel.grad_factor(r)) *
-                           c_.contact.stiffness_factor(p_.p[i], r)) * dx;
+                           c_.contact.stiffness_factor(scaled ? contact_p_[i] : Real(0), r)) * dx;
         const Vec<D> da = fi / p_.mass[i];
         p_.a[i] += da;
         contact_added_.emplace_back(i, da);
@@ -696,6 +699,14 @@ void Solver<D>::step(std::int64_t dt_ticks) {
                                                                 : "NaN or infinite position",
                      p_.id[outside], format_position<D>(p_.x[outside]), t_new, clock_.step() + 1);
   compute_rates();
+  if (contact_p_.size() == n) {
+    // The pressure that scales the contact stiffness, filtered over contact.pressure_filter: the particle's
+    // own pressure fed straight back (the layer pushes, the fluid compresses, p and K rise, it pushes harder)
+    // blew up the quarter float's first milliseconds (issue 11 note).
+    const Real keep = std::exp(-dt / c_.contact.pressure_filter);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) contact_p_[i] = keep * contact_p_[i] + (1 - keep) * p_.p[i];
+  }
   clock_.advance(dt_ticks);
   check_state_and_update_dt();
 }

@@ -40,6 +40,10 @@ struct ContactSettings {
   /// contact_layer_capacity) gets at least the unscaled K, so a low-pressure particle driven into the
   /// unstable part of the layer is still pushed back with the design stiffness. Set by the case parser.
   Real guard_distance = 0;
+  /// [s] the time constant over which the particle's pressure is filtered before it scales K (default
+  /// 100 h / c0, set by the case parser): far longer than the layer's own response (a few h / c0), so
+  /// the push of the layer does not feed back into its stiffness, and short against a relaxation.
+  Real pressure_filter = 0;
   /// The factor on K for a particle of pressure p (1 without scaling).
   Real stiffness_factor(Real p, Real r) const {
     if (!scale_with_pressure) return 1;

@@ -175,6 +175,9 @@ class Solver {
   /// update_contact() can replace them without recomputing the fluid rates.
   std::vector<std::pair<std::uint32_t, Vec<D>>> contact_added_;
   std::vector<Real> contact_r_;  ///< the pair distance of each contact_added_ entry [m]
+  /// contact.scaling: pressure: each particle's pressure filtered over contact.pressure_filter [Pa]
+  /// (empty until the first contact pass; permuted with the particles).
+  std::vector<Real> contact_p_;
   // Boundary particles (interface: boundary_particles): the layout on the nodes, the id of the first
   // one (they follow the case's particles), the current index of each (by layout index, after each
   // sort), their velocity at the last window (for the body's acceleration) and the fluid's force on them.
