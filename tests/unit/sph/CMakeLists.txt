@@ -19,3 +19,13 @@ target_compile_definitions(test_sph_unit PRIVATE WAVESTRIKE_CASES_DIR="${PROJECT
 gtest_discover_tests(test_sph_unit
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# The rising cylinder's added mass from the SPH alone (prescribed motion; issue 11): about 80 s, so
+# validation_long, outside the default suite.
+add_executable(test_sph_added_mass test_added_mass.cpp)
+target_link_libraries(test_sph_added_mass PRIVATE wavestrike::sph wavestrike::common GTest::gtest_main
+  wavestrike::build_flags)
+target_compile_definitions(test_sph_added_mass PRIVATE WAVESTRIKE_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
+gtest_discover_tests(test_sph_added_mass
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES LABELS "validation_long" TIMEOUT 1200 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
