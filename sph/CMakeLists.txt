@@ -6,6 +6,7 @@ add_library(wavestrike_sph
   src/cell_list.cpp
   src/contact.cpp
   src/crossing.cpp
+  src/decomposition.cpp
   src/geometry.cpp
   src/particle_frame.cpp
   src/probes.cpp
@@ -20,8 +21,9 @@ target_include_directories(wavestrike_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(wavestrike_sph PUBLIC wavestrike::common Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE wavestrike::build_flags)
 
-# The program alone links the coupling client (coupled_run.cpp): the SPH library never sees MPI.
-add_executable(wavestrike-sph main.cpp coupled_run.cpp)
+# The program alone links the coupling client (coupled_run.cpp) and MPI (distributed_run.cpp, the decomposed
+# fluid-only run): the SPH library never sees MPI.
+add_executable(wavestrike-sph main.cpp coupled_run.cpp distributed_run.cpp)
 target_link_libraries(wavestrike-sph PRIVATE wavestrike::sph wavestrike::coupling CLI11::CLI11 wavestrike::build_flags)
 
 if(WAVESTRIKE_BUILD_BENCHMARKS)

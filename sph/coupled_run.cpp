@@ -37,6 +37,9 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   const auto& setup = part.setup();
   if (setup.dim != D) part.abort(c.file + ": the case is " + std::to_string(D) + "D but the structure is " +
                                  std::to_string(setup.dim) + "D");
+  if (part.size() > 1)  // issue 15: only fluid-only runs are decomposed (distributed_run.cpp)
+    part.abort(c.file + ": the coupled interface (structure:) is not decomposed over MPI ranks yet; run with "
+               "--sph-ranks 1 (this job has " + std::to_string(part.size()) + " SPH ranks)");
   const bool root = part.rank() == 0;  // the SPH program is shared-memory parallel: rank 0 holds the fluid
   // The simulation (solver, probes, history, fields, restarts, summary) lives on rank 0 only.
   std::optional<Simulation<D>> sim;

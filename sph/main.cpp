@@ -8,6 +8,7 @@
 #include "wavestrike/common/logging.hpp"
 #include "wavestrike/sph/case_config.hpp"
 #include "coupled_run.hpp"
+#include "distributed_run.hpp"
 #include "wavestrike/sph/run.hpp"
 
 int main(int argc, char** argv) {
@@ -62,6 +63,9 @@ int main(int argc, char** argv) {
     }
     return wavestrike::sph::run_coupled(case_file, opt, argc, argv);
   }
+  // A fluid-only case started on several ranks (mpirun -np N, `wavestrike run --sph-ranks N`): decomposed.
+  if (const char* n = std::getenv("OMPI_COMM_WORLD_SIZE"); n != nullptr && std::atoi(n) > 1)
+    return wavestrike::sph::run_distributed(c, opt, argc, argv);
   try {
     return wavestrike::sph::run_case(c, opt);
   } catch (const std::exception& e) {

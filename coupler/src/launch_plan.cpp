@@ -52,11 +52,12 @@ std::string LaunchPlan::command_line() const {
 LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   if (o.sph_ranks < 1) throw std::invalid_argument("--sph-ranks must be >= 1");
   const bool real_sph = o.sph_program == LaunchOptions{}.sph_program;
-  if (o.sph_ranks > 1 && real_sph)
+  // A fluid-only case is decomposed over the SPH ranks (issue 15, sph/distributed_run.cpp); the coupled
+  // interface is not yet (the ranks above 0 would sit idle).
+  if (o.sph_ranks > 1 && real_sph && c.coupled())
     throw std::invalid_argument(fmt::format(
-        "--sph-ranks {}: wavestrike-sph is not yet decomposed over MPI ranks (it is OpenMP-parallel within one "
-        "rank; extra ranks would only repeat rank 0's work or sit idle). Run with --sph-ranks 1 (the default): "
-        "its threads use the machine's cores (--cores)",
+        "--sph-ranks {}: the coupled interface of wavestrike-sph is not decomposed over MPI ranks yet (only "
+        "fluid-only cases are). Run with --sph-ranks 1 (the default): its threads use the machine's cores (--cores)",
         o.sph_ranks));
   LaunchPlan p;
   p.coupled = c.coupled();

@@ -84,7 +84,7 @@ int restart_dimension(const std::string& path) {
 }
 
 template <int D>
-Solver<D> read_restart(const SphCase& c, const std::string& path) {
+RestartState<D> read_restart_state(const SphCase& c, const std::string& path) {
   const auto r = common::RestartData::read(path);
   if (r.texts.count("program") == 0 || r.text("program") != "wavestrike-sph")
     throw std::runtime_error(path + ": not a wavestrike-sph restart file");
@@ -126,15 +126,29 @@ Solver<D> read_restart(const SphCase& c, const std::string& path) {
     p.motion[i] = static_cast<std::uint16_t>(motion[i]);
   }
   p.id = r.integer_array("id");
-  Solver<D> s(c, std::move(p), /*restored=*/true);
-  s.mutable_clock().set(r.integer_scalar("ticks"), r.integer_scalar("step"));
-  s.set_initial_dt(r.real_scalar("initial_dt"));
-  s.set_previous_dt(r.real_scalar("dt_prev"));
+  RestartState<D> st;
+  st.particles = std::move(p);
+  st.ticks = r.integer_scalar("ticks");
+  st.step = r.integer_scalar("step");
+  st.initial_dt = r.real_scalar("initial_dt");
+  st.dt_prev = r.real_scalar("dt_prev");
+  return st;
+}
+
+template <int D>
+Solver<D> read_restart(const SphCase& c, const std::string& path) {
+  RestartState<D> st = read_restart_state<D>(c, path);
+  Solver<D> s(c, std::move(st.particles), /*restored=*/true);
+  s.mutable_clock().set(st.ticks, st.step);
+  s.set_initial_dt(st.initial_dt);
+  s.set_previous_dt(st.dt_prev);
   return s;
 }
 
 template void write_restart<2>(const Solver<2>&, const std::string&, const std::string&);
 template void write_restart<3>(const Solver<3>&, const std::string&, const std::string&);
+template RestartState<2> read_restart_state<2>(const SphCase&, const std::string&);
+template RestartState<3> read_restart_state<3>(const SphCase&, const std::string&);
 template Solver<2> read_restart<2>(const SphCase&, const std::string&);
 template Solver<3> read_restart<3>(const SphCase&, const std::string&);
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -119,7 +120,11 @@ ParticleSet<D> build_particles(const SphCase& c) {
 
 template <int D>
 Solver<D>::Solver(const SphCase& c, ParticleSet<D> particles, bool restored)
-    : c_(c), eos_(c.rho0, c.c0, c.gamma), p_(std::move(particles)) {
+    : Solver(c, std::move(particles), restored, nullptr) {}
+
+template <int D>
+Solver<D>::Solver(const SphCase& c, ParticleSet<D> particles, bool restored, RankLink* link)
+    : c_(c), eos_(c.rho0, c.c0, c.gamma), p_(std::move(particles)), link_(link) {
   h_ = c_.h();
   volume_ = std::pow(c_.dp, D);
   g_ = to_vec<D>(c_.gravity);
@@ -149,6 +154,7 @@ Solver<D>::Solver(const SphCase& c, ParticleSet<D> particles, bool restored)
     if (!cells_.inside(p_.x[i]))
       throw SphFailure("particle starts outside the domain (geometry.domain)", p_.id[i], format_position<D>(p_.x[i]),
                        0.0, 0);
+  if (link_) decompose(restored);
   if (!restored)
     compute_rates();
   else
@@ -179,6 +185,18 @@ void Solver<D>::permute(std::vector<T>& a) {
 template <int D>
 void Solver<D>::sort_by_cell() {
   cells_.build(p_.x, p_.kind, order_);
+  if (link_) {
+    // Within each cell, the global order of the previous step (decomposition.hpp): received particles
+    // were appended, and a particle's place among its cell's must not depend on where it came from.
+    for (int b = 0; b < CellList<D>::kBlocks; ++b) {
+      const auto& occ = cells_.occupied_cells(b);
+#pragma omp parallel for schedule(dynamic, 64)
+      for (std::size_t ci = 0; ci < occ.size(); ++ci)
+        std::sort(order_.begin() + cells_.begin(b, occ[ci]), order_.begin() + cells_.end(b, occ[ci]),
+                  [&](std::uint32_t l, std::uint32_t r) { return key_[l] < key_[r]; });
+    }
+    permute(key_);
+  }
   permute(p_.x);
   permute(p_.v);
   permute(p_.a);
@@ -193,6 +211,230 @@ void Solver<D>::sort_by_cell() {
   permute(p_.id);
   // p is recomputed from rho after every sort, so it needs no permutation.
   if (!layout_.nodes.empty()) map_boundary_indices();
+  if (!link_) return;
+  // The new global order key of each particle, whether it is owned, and the cells whose rates are computed
+  // here: the fluid's in owned cells, the walls' pressure also in the first halo layer (the fluid of the
+  // second halo layer completes their sums).
+  owned_.resize(p_.size());
+  for (int b = 0; b < CellList<D>::kBlocks; ++b) {
+    const auto& occ = cells_.occupied_cells(b);
+    active_cells_[b].clear();
+    const int margin = b == 0 ? 0 : 1;
+    for (const std::uint32_t c : occ) {
+      const int layer = layer_of_cell(c);
+      const bool own = layer >= split_.lo() && layer < split_.hi();
+      if (layer >= split_.lo() - margin && layer < split_.hi() + margin) active_cells_[b].push_back(c);
+      const std::uint32_t first = cells_.begin(b, c), last = cells_.end(b, c);
+      if (last - first >= (1u << 24)) throw std::runtime_error("cell list: more than 2^24 particles in one cell");
+      const std::uint64_t cell_key = (static_cast<std::uint64_t>(b) * cells_.cells() + c) << 24;
+      for (std::uint32_t k = first; k < last; ++k) {
+        key_[k] = cell_key | (k - first);
+        owned_[k] = own;
+      }
+    }
+  }
+}
+
+namespace {
+// One particle as a message record (decomposition.hpp): every array of the set, the integers as their bits.
+template <int D>
+constexpr std::size_t kRecordReals = 5 * D + 8;
+template <int D>
+void pack_particle(std::vector<char>& buf, const ParticleSet<D>& p, const std::vector<std::uint64_t>& key,
+                   std::size_t i) {
+  double rec[kRecordReals<D>];
+  int k = 0;
+  for (const auto* a : {&p.x, &p.v, &p.a, &p.x0, &p.v_prev})
+    for (int d = 0; d < D; ++d) rec[k++] = (*a)[i][d];
+  rec[k++] = p.rho[i];
+  rec[k++] = p.drho[i];
+  rec[k++] = p.rho_prev[i];
+  rec[k++] = p.p[i];
+  rec[k++] = p.mass[i];
+  const std::int64_t tag = static_cast<std::int64_t>(p.kind[i]) | (static_cast<std::int64_t>(p.motion[i]) << 8);
+  std::memcpy(&rec[k++], &p.id[i], 8);
+  std::memcpy(&rec[k++], &key[i], 8);
+  std::memcpy(&rec[k++], &tag, 8);
+  const std::size_t at = buf.size();
+  buf.resize(at + sizeof rec);
+  std::memcpy(buf.data() + at, rec, sizeof rec);
+}
+template <int D>
+void unpack_particles(const std::vector<char>& buf, ParticleSet<D>& p, std::vector<std::uint64_t>& key) {
+  constexpr std::size_t bytes = kRecordReals<D> * sizeof(double);
+  const std::size_t m = buf.size() / bytes, n0 = p.size();
+  p.resize(n0 + m);
+  key.resize(n0 + m);
+  for (std::size_t q = 0; q < m; ++q) {
+    double rec[kRecordReals<D>];
+    std::memcpy(rec, buf.data() + q * bytes, bytes);
+    const std::size_t i = n0 + q;
+    int k = 0;
+    for (auto* a : {&p.x, &p.v, &p.a, &p.x0, &p.v_prev})
+      for (int d = 0; d < D; ++d) (*a)[i][d] = rec[k++];
+    p.rho[i] = rec[k++];
+    p.drho[i] = rec[k++];
+    p.rho_prev[i] = rec[k++];
+    p.p[i] = rec[k++];
+    p.mass[i] = rec[k++];
+    std::int64_t tag = 0;
+    std::memcpy(&p.id[i], &rec[k++], 8);
+    std::memcpy(&key[i], &rec[k++], 8);
+    std::memcpy(&tag, &rec[k++], 8);
+    p.kind[i] = static_cast<std::uint8_t>(tag & 0xff);
+    p.motion[i] = static_cast<std::uint16_t>(tag >> 8);
+  }
+}
+template <int D>
+void move_particle(ParticleSet<D>& p, std::size_t to, std::size_t from) {
+  p.x[to] = p.x[from];
+  p.v[to] = p.v[from];
+  p.a[to] = p.a[from];
+  p.x0[to] = p.x0[from];
+  p.v_prev[to] = p.v_prev[from];
+  p.rho[to] = p.rho[from];
+  p.drho[to] = p.drho[from];
+  p.rho_prev[to] = p.rho_prev[from];
+  p.p[to] = p.p[from];
+  p.mass[to] = p.mass[from];
+  p.kind[to] = p.kind[from];
+  p.motion[to] = p.motion[from];
+  p.id[to] = p.id[from];
+}
+}  // namespace
+
+template <int D>
+int Solver<D>::layer_of_cell(std::uint32_t cell) const {
+  std::uint32_t stride = 1;
+  for (int d = 0; d < split_.axis; ++d) stride *= static_cast<std::uint32_t>(cells_.dims(d));
+  return static_cast<int>((cell / stride) % static_cast<std::uint32_t>(cells_.dims(split_.axis)));
+}
+
+template <int D>
+void Solver<D>::decompose(bool restored) {
+  // The longest axis of the grid, split by the particles' cost: a fluid particle gathers two neighbour
+  // blocks and runs the full pair sum; a wall particle gathers one block for a short sum (about half).
+  int axis = 0;
+  for (int d = 1; d < D; ++d)
+    if (cells_.dims(d) > cells_.dims(axis)) axis = d;
+  split_.axis = axis;  // layer_of_cell reads it
+  std::vector<double> weight(static_cast<std::size_t>(cells_.dims(axis)), 0.0);
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    weight[static_cast<std::size_t>(layer_of_cell(cells_.cell_of(p_.x[i])))] += p_.is_fluid(i) ? 1.0 : 0.5;
+  split_ = split_slabs(weight, link_->size(), link_->rank(), axis);
+  // Keep the slab's particles and those of the halo layers, in their global order (key = index). Moving
+  // walls (a wave paddle: few particles, prescribed motion) are kept on every rank, each moving its copy:
+  // wherever they go, every cell holds all of its wall particles.
+  key_.resize(p_.size());
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const bool moving_wall = !p_.is_fluid(i) && p_.motion[i] != 0;
+    if (!moving_wall && !split_.held(layer_of_cell(cells_.cell_of(p_.x[i])))) continue;
+    move_particle(p_, w, i);
+    key_[w] = i;
+    ++w;
+  }
+  p_.resize(w);
+  key_.resize(w);
+  owned_.assign(w, 0);
+  n_fluid_ = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) n_fluid_ += p_.is_fluid(i);
+  (void)restored;
+}
+
+// Migration and halo exchange, at every step after the positions moved and before the cell list is
+// rebuilt (decomposition.hpp). The old ghosts are dropped; an owned particle that left the slab goes to
+// its new owner and stays here as a ghost (it lies in the first halo layer); owned particles in the two
+// layers next to a face go to that neighbour as ghosts. Walls are static and stay.
+template <int D>
+void Solver<D>::exchange() {
+  const int r = split_.rank, nr = split_.ranks();
+  const int halo = SlabSplit::kHaloLayers;
+  send_[0].clear();
+  send_[1].clear();
+  std::size_t w = 0;
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.is_fluid(i)) {
+      if (!owned_[i]) continue;
+      const int layer = layer_of_cell(cells_.cell_of(p_.x[i]));
+      const int dest = split_.owner(layer);
+      if (dest < r - 1 || dest > r + 1)
+        throw SphFailure("particle crossed more than one rank's slab in one step", p_.id[i],
+                         format_position<D>(p_.x[i]), clock_.time(), clock_.step());
+      if (dest == r) {
+        if (r > 0 && layer < split_.lo() + halo) {
+          pack_particle<D>(send_[0], p_, key_, i);
+          ++ghosts_sent_;
+        }
+        if (r < nr - 1 && layer >= split_.hi() - halo) {
+          pack_particle<D>(send_[1], p_, key_, i);
+          ++ghosts_sent_;
+        }
+      } else {
+        pack_particle<D>(send_[dest < r ? 0 : 1], p_, key_, i);
+        ++migrated_;
+      }
+    }
+    if (w != i) {
+      move_particle(p_, w, i);
+      key_[w] = key_[i];
+    }
+    ++w;
+  }
+  p_.resize(w);
+  key_.resize(w);
+  link_->exchange_neighbours(send_, recv_);
+  unpack_particles<D>(recv_[0], p_, key_);
+  unpack_particles<D>(recv_[1], p_, key_);
+}
+
+template <int D>
+ParticleSet<D> Solver<D>::gather_owned() const {
+  std::vector<char> mine, all;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i]) pack_particle<D>(mine, p_, key_, i);
+  link_->gather_to_root(mine, all);
+  ParticleSet<D> p, out;
+  std::vector<std::uint64_t> key;
+  unpack_particles<D>(all, p, key);
+  std::vector<std::uint32_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) { return key[l] < key[r]; });
+  out.resize(p.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t i = order[k];
+    out.x[k] = p.x[i];
+    out.v[k] = p.v[i];
+    out.a[k] = p.a[i];
+    out.x0[k] = p.x0[i];
+    out.v_prev[k] = p.v_prev[i];
+    out.rho[k] = p.rho[i];
+    out.drho[k] = p.drho[i];
+    out.rho_prev[k] = p.rho_prev[i];
+    out.p[k] = p.p[i];
+    out.mass[k] = p.mass[i];
+    out.kind[k] = p.kind[i];
+    out.motion[k] = p.motion[i];
+    out.id[k] = p.id[i];
+  }
+  return out;
+}
+
+template <int D>
+std::size_t Solver<D>::owned_fluid_count() const {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) n += p_.is_fluid(i) && owned(i);
+  return n;
+}
+
+template <int D>
+void Solver<D>::adopt_state(ParticleSet<D>&& p, std::int64_t ticks, std::int64_t step, Real dt_prev) {
+  p_ = std::move(p);
+  clock_.set(ticks, step);
+  dt_prev_ = dt_prev;
+  sort_by_cell();  // the global order is sorted by cell already: the stable sort keeps it
+  check_state_and_update_dt();
 }
 
 template <int D>
@@ -392,7 +634,7 @@ void Solver<D>::predict_boundary_particles(Real dt) {
 template <int D>
 template <class K>
 void Solver<D>::wall_pressure_pass(const K& kernel) {
-  const auto& occupied = cells_.occupied_cells(1);
+  const auto& occupied = active_cells(1);
   const Real support2 = kernel.support() * kernel.support();
   std::array<const Real*, D> X;
   for (int d = 0; d < D; ++d) X[d] = pos_[d].data();
@@ -451,7 +693,7 @@ void Solver<D>::wall_pressure_pass(const K& kernel) {
 template <int D>
 template <class K>
 void Solver<D>::fluid_rate_pass(const K& kernel) {
-  const auto& occupied = cells_.occupied_cells(0);
+  const auto& occupied = active_cells(0);
   const Real support2 = kernel.support() * kernel.support();
   std::array<const Real*, D> X, V;
   for (int d = 0; d < D; ++d) {
@@ -583,7 +825,7 @@ void Solver<D>::check_state_and_update_dt() {
   std::size_t bad = std::numeric_limits<std::size_t>::max();
 #pragma omp parallel for schedule(static) reduction(max : vmax2, amax2) reduction(min : bad)
   for (std::size_t i = 0; i < n; ++i) {
-    if (!p_.is_fluid(i)) continue;
+    if (!p_.is_fluid(i) || !owned(i)) continue;
     const Real v2 = p_.v[i].squaredNorm(), a2 = p_.a[i].squaredNorm();
     const bool finite = std::isfinite(v2) && std::isfinite(a2) && std::isfinite(p_.rho[i]) &&
                         std::isfinite(p_.x[i].squaredNorm());
@@ -607,6 +849,12 @@ void Solver<D>::check_state_and_update_dt() {
            << ", limit " << kCflStabilityLimit << ")";
     throw SphFailure(what.str(), p_.id[i], format_position<D>(p_.x[i]), t, clock_.step());
   }
+  if (link_) {  // the maxima over all ranks: exact, whatever the order
+    double m[2] = {vmax2, amax2};
+    link_->max_all(m, 2);
+    vmax2 = m[0];
+    amax2 = m[1];
+  }
   const Real dt_cfl = h_ / (c_.c0 + std::sqrt(vmax2));
   const Real dt_force = amax2 > 0 ? std::sqrt(h_ / std::sqrt(amax2)) : std::numeric_limits<Real>::max();
   stable_dt_ = c_.cfl * std::min(dt_cfl, dt_force);
@@ -621,6 +869,7 @@ void Solver<D>::check_state_and_update_dt() {
 
 template <int D>
 void Solver<D>::step(std::int64_t dt_ticks) {
+  const double t_start = omp_get_wtime();
   const Real dt = common::SimClock::seconds(dt_ticks);
   const std::size_t n = p_.size();
   const bool euler = dt_prev_ <= 0 || (clock_.step() + 1) % kEulerInterval == 0;
@@ -630,7 +879,7 @@ void Solver<D>::step(std::int64_t dt_ticks) {
   const auto& zones = c_.damping_zones;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (!p_.is_fluid(i)) continue;
+    if (!p_.is_fluid(i) || !owned(i)) continue;  // ghosts are replaced by the exchange
     const Vec<D> v_n = p_.v[i];
     const Real rho_n = p_.rho[i];
     // Wave absorbers (case_config.hpp DampingZone): exp(-strength xi^2 dt) where x^n lies in a zone.
@@ -665,9 +914,15 @@ void Solver<D>::step(std::int64_t dt_ticks) {
     throw SphFailure(std::isfinite(p_.x[outside].squaredNorm()) ? "particle left the domain (geometry.domain)"
                                                                 : "NaN or infinite position",
                      p_.id[outside], format_position<D>(p_.x[outside]), t_new, clock_.step() + 1);
+  if (link_) {
+    const double t0 = omp_get_wtime();
+    exchange();
+    exchange_s_ += omp_get_wtime() - t0;
+  }
   compute_rates();
   clock_.advance(dt_ticks);
   check_state_and_update_dt();
+  step_s_ += omp_get_wtime() - t_start;
 }
 
 template <int D>

@@ -43,3 +43,23 @@ add_dependencies(test_sph_probe_output wavestrike-sph)
 gtest_discover_tests(test_sph_probe_output WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS regression ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}"
     ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")
+
+# The SPH decomposed over MPI ranks (issue 15): cases/dambreak_2d and cases/dambreak_3d, shortened, on 2 and 4
+# ranks x 1 and 2 threads, compared byte for byte (every dataset of restart.h5 and particles.h5, and
+# history.csv) with the same steps in one process; the 2D one also restarts across rank counts. Every mpirun
+# has --timeout and --oversubscribe (scripts/check_rank_decomposition.py).
+foreach(_dim 2d 3d)
+  if(_dim STREQUAL "2d")
+    set(_steps 400)
+    set(_extra --restart)
+  else()
+    set(_steps 60)
+    set(_extra)
+  endif()
+  add_test(NAME sph_rank_decomposition_bitwise_${_dim}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_rank_decomposition.py
+      --sph ${_sph_exe} --mpirun ${MPIEXEC_EXECUTABLE} --case ${PROJECT_SOURCE_DIR}/cases/dambreak_${_dim}/case.yaml
+      --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_${_dim} --steps ${_steps} --timeout 100 ${_extra})
+  set_tests_properties(sph_rank_decomposition_bitwise_${_dim} PROPERTIES LABELS integration TIMEOUT 240
+    PROCESSORS 2)
+endforeach()

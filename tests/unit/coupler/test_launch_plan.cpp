@@ -102,16 +102,20 @@ TEST(LaunchPlan, WaitsSpinOnlyWhereEveryProcessHasACore) {
   EXPECT_FALSE(plan_launch(c, options(1, 2)).spin_waits);
 }
 
-TEST(LaunchPlan, RealSphRefusesSeveralRanksUntilItIsDecomposed) {
-  for (const char* yaml : {"time: {end: 1}\nstructure: {backend: fe}\n", "time: {end: 1}\nsph: {dp: 0.01}\n"}) {
-    try {
-      plan_launch(parse(yaml), options(2, 4));
-      FAIL() << "--sph-ranks 2 with wavestrike-sph was accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("--sph-ranks 2: wavestrike-sph is not yet decomposed"), std::string::npos)
-          << e.what();
-    }
+TEST(LaunchPlan, RealSphRefusesSeveralRanksForACoupledCaseOnly) {
+  try {
+    plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), options(2, 4));
+    FAIL() << "--sph-ranks 2 with wavestrike-sph on a coupled case was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--sph-ranks 2: the coupled interface of wavestrike-sph is not decomposed"),
+              std::string::npos)
+        << e.what();
   }
+  // A fluid-only case runs decomposed: one mpirun with -np 2 of wavestrike-sph.
+  const LaunchPlan p = plan_launch(parse("time: {end: 1}\nsph: {dp: 0.01}\n"), options(2, 4));
+  const auto np = std::find(p.argv.begin(), p.argv.end(), "-np");
+  ASSERT_NE(np, p.argv.end());
+  EXPECT_EQ(*(np + 1), "2");
 }
 
 TEST(LaunchPlan, MachineSlotsAreThePhysicalCoresThisProcessMayUse) {

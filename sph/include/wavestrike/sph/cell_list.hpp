@@ -77,6 +77,8 @@ class CellList {
   }
 
   std::size_t cells() const { return cells_; }
+  /// Cells along axis d, padding included.
+  int dims(int d) const { return n_[d]; }
   Real cell_size() const { return size_; }
   const Vec<D>& lo() const { return lo_; }
   const Vec<D>& hi() const { return hi_; }

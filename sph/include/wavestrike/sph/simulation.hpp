@@ -56,6 +56,12 @@ class Simulation {
   /// A SphFailure of the solver propagates.
   void step(std::int64_t dt_ticks);
   long long steps() const { return steps_; }
+  /// Counts steps that another solver ran (a decomposed run: its ranks step, this solver mirrors them
+  /// at the output times through Solver::adopt_state).
+  void count_steps(long long steps, double particle_steps) {
+    steps_ += steps;
+    particle_steps_ += particle_steps;
+  }
 
   /// The shared values of a history row at the solver's current state (probe columns NaN before the
   /// transient). In the transient it also records the row in the case analyses' series (front, surface

@@ -29,6 +29,7 @@
 #include "wavestrike/sph/case_config.hpp"
 #include "wavestrike/sph/cell_list.hpp"
 #include "wavestrike/sph/contact.hpp"
+#include "wavestrike/sph/decomposition.hpp"
 #include "wavestrike/sph/equation_of_state.hpp"
 #include "wavestrike/sph/neighbours.hpp"
 #include "wavestrike/sph/particles.hpp"
@@ -61,6 +62,11 @@ class Solver {
   /// Takes the case and its particles. Computes the initial rates unless `restored` (a restart whose
   /// particles already hold the rates of their step: recomputing them would change the trajectory).
   Solver(const SphCase& c, ParticleSet<D> particles, bool restored = false);
+  /// A decomposed solver (decomposition.hpp): `particles` is the whole set of the case (every rank passes
+  /// the same one, in its global order: creation order or a restart file's order); this rank keeps its
+  /// slab's particles and the halo's. Fluid cases with static walls only (the program refuses the rest).
+  /// `link` must outlive the solver.
+  Solver(const SphCase& c, ParticleSet<D> particles, bool restored, RankLink* link);
 
   /// Stable time step from the CFL and force criteria at the current state (Monaghan 1992):
   ///   dt = cfl * min( h / (c0 + |v|_max), sqrt(h / |a|_max) ).
@@ -89,6 +95,26 @@ class Solver {
   void set_initial_dt(Real dt) { initial_dt_ = dt; }
   Real previous_dt() const { return dt_prev_; }
   void set_previous_dt(Real dt) { dt_prev_ = dt; }
+
+  /// Decomposed runs: the split, whether particle i is owned by this rank (else a ghost or a halo wall),
+  /// and the owned particles of every rank gathered on rank 0 in the global order (the array order of the
+  /// same run in one process; empty on the other ranks). Collective.
+  bool decomposed() const { return link_ != nullptr; }
+  const SlabSplit& split() const { return split_; }
+  bool owned(std::size_t i) const { return link_ == nullptr || owned_[i] != 0; }
+  ParticleSet<D> gather_owned() const;
+  /// Seconds spent in the halo exchange and migration (exchange()), and in the rest of step(), so far.
+  double exchange_seconds() const { return exchange_s_; }
+  double step_seconds() const { return step_s_; }
+  /// Particles this rank sent to a neighbour as their new owner (migration), and as ghosts, so far.
+  long long migrated() const { return migrated_; }
+  long long ghosts_sent() const { return ghosts_sent_; }
+  /// Owned fluid particles, and ghost fluid particles, of this rank now.
+  std::size_t owned_fluid_count() const;
+  /// Takes a state of the whole particle set in the global order (gather_owned() of a decomposed run) with
+  /// its clock: a single-process solver then holds exactly what the decomposed run holds, for the output,
+  /// the history and the analyses (rank 0). The rates come with the particles; nothing is recomputed.
+  void adopt_state(ParticleSet<D>&& p, std::int64_t ticks, std::int64_t step, Real dt_prev);
 
   /// Kinetic energy of the fluid [J (per metre in 2D)].
   double kinetic_energy() const;
@@ -139,6 +165,15 @@ class Solver {
   void predict_boundary_particles(Real dt);
   void map_boundary_indices();
   void check_state_and_update_dt();
+  // Decomposed runs (decomposition.hpp).
+  void decompose(bool restored);
+  void exchange();
+  int layer_of_cell(std::uint32_t cell) const;
+  void pack(std::vector<char>& buf, std::size_t i) const;
+  void unpack(const std::vector<char>& buf);
+  const std::vector<std::uint32_t>& active_cells(int block) const {
+    return link_ ? active_cells_[block] : cells_.occupied_cells(block);
+  }
   static constexpr std::int64_t kEulerInterval = 40;
   template <class T>
   void permute(std::vector<T>& a);
@@ -173,6 +208,17 @@ class Solver {
   std::vector<std::uint32_t> boundary_index_;
   std::vector<Vec<D>> boundary_v_last_, body_force_;
   bool boundary_v_last_valid_ = false;
+  // Decomposed runs: the link, the split, each particle's global order key (decomposition.hpp), whether
+  // it is owned, the cells whose rates this rank computes (fluid: owned; walls: owned and the first halo
+  // layer), the message buffers and the timers.
+  RankLink* link_ = nullptr;
+  SlabSplit split_;
+  std::vector<std::uint64_t> key_;
+  std::vector<std::uint8_t> owned_;
+  std::array<std::vector<std::uint32_t>, 2> active_cells_;
+  std::array<std::vector<char>, 2> send_, recv_;
+  double exchange_s_ = 0, step_s_ = 0;
+  long long migrated_ = 0, ghosts_sent_ = 0;
 };
 
 }  // namespace wavestrike::sph
