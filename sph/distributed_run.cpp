@@ -27,6 +27,8 @@ namespace {
 using common::SimClock;
 using nlohmann::json;
 
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 /// RankLink over an MPI communicator: non-blocking point-to-point messages with the two neighbours
 /// (sizes first, then the records), MPI_Allreduce(MAX) and MPI_Gatherv to rank 0.
 class MpiRankLink final : public RankLink {
@@ -39,6 +41,7 @@ class MpiRankLink final : public RankLink {
   int size() const override { return size_; }
   void exchange_neighbours(const std::array<std::vector<char>, 2>& send,
                            std::array<std::vector<char>, 2>& recv) override {
+    const double t0 = MPI_Wtime(), c0 = cpu_seconds();
     const int peer[2] = {rank_ - 1, rank_ + 1};
     std::uint64_t out_n[2] = {send[0].size(), send[1].size()}, in_n[2] = {0, 0};
     MPI_Request req[4];
@@ -59,8 +62,20 @@ class MpiRankLink final : public RankLink {
         MPI_Isend(send[k].data(), static_cast<int>(out_n[k]), MPI_BYTE, peer[k], kDataTag, comm_, &req[nreq++]);
     }
     MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE);
+    neighbour_s_ += MPI_Wtime() - t0;
+    mpi_cpu_s_ += cpu_seconds() - c0;
   }
-  void max_all(double* values, int n) override { MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, comm_); }
+  void max_all(double* values, int n) override {
+    const double t0 = MPI_Wtime(), c0 = cpu_seconds();
+    MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, comm_);
+    allreduce_s_ += MPI_Wtime() - t0;
+    mpi_cpu_s_ += cpu_seconds() - c0;
+  }
+  /// Seconds in the neighbour messages (waits for a slower neighbour included) and in the maxima.
+  double neighbour_seconds() const { return neighbour_s_; }
+  double allreduce_seconds() const { return allreduce_s_; }
+  /// CPU seconds of this process inside those calls (a waiting rank polls: its CPU time is not work).
+  double mpi_cpu_seconds() const { return mpi_cpu_s_; }
   void gather_to_root(const std::vector<char>& send, std::vector<char>& recv) override {
     const int n = static_cast<int>(send.size());
     std::vector<int> counts(rank_ == 0 ? size_ : 0), displs(rank_ == 0 ? size_ : 0);
@@ -91,6 +106,7 @@ class MpiRankLink final : public RankLink {
   static constexpr int kSizeTag = 1501, kDataTag = 1502;
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
+  double neighbour_s_ = 0, allreduce_s_ = 0, mpi_cpu_s_ = 0;
 };
 
 /// What is not decomposed yet: each a clear refusal at start (issue 15) rather than a wrong run.
@@ -115,18 +131,20 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
     if (opt.restart) {
       RestartState<D> st = read_restart_state<D>(c, *opt.restart);
       total_particles = static_cast<double>(st.particles.size());
-      if (root) {
-        mirror.emplace(read_restart<D>(c, *opt.restart));
-      }
+      // The decomposed solver first: what it throws, it throws on every rank before its first collective
+      // call; the mirror (rank 0 alone) then cannot fail where it did not.
       local.emplace(c, std::move(st.particles), /*restored=*/true, &link);
       local->mutable_clock().set(st.ticks, st.step);
       local->set_initial_dt(st.initial_dt);
       local->set_previous_dt(st.dt_prev);
+      if (root) mirror.emplace(read_restart<D>(c, *opt.restart));
     } else {
       ParticleSet<D> all = build_particles<D>(c);
       total_particles = static_cast<double>(all.size());
-      if (root) mirror.emplace(c, all);
+      ParticleSet<D> whole;
+      if (root) whole = all;
       local.emplace(c, std::move(all), /*restored=*/false, &link);
+      if (root) mirror.emplace(c, std::move(whole));
     }
   } catch (const SphFailure& f) {
     if (root) spdlog::error("{}: {} (particle {} at {})", c.file, f.what(), f.particle, f.where);
@@ -164,7 +182,7 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
   };
   const double wall0 = MPI_Wtime();
   const double cpu0 = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-  double particle_steps = 0;
+  double particle_steps = 0, step_cpu = 0;  // step_cpu: CPU seconds in the transient's steps
   long long steps = 0;
   json extra = json::object();
   try {
@@ -244,7 +262,9 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
       const std::int64_t t = s.clock().ticks();
       std::int64_t dt = SimClock::to_ticks_floor(s.stable_time_step());
       dt = std::min({dt, next_out - t, end_ticks - t, probe_due - t});  // as run.cpp
+      const double c0 = cpu_seconds();
       s.step(dt);
+      step_cpu += cpu_seconds() - c0;
       ++steps;
       particle_steps += total_particles;
       const std::int64_t now = s.clock().ticks();
@@ -277,6 +297,10 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
     const auto cpu_s = link.all_gather(cpu);
     const auto migrated = link.all_gather(static_cast<double>(s.migrated()));
     const auto ghosts = link.all_gather(static_cast<double>(s.ghosts_sent()));
+    const auto neighbour_s = link.all_gather(link.neighbour_seconds());
+    const auto allreduce_s = link.all_gather(link.allreduce_seconds());
+    const auto step_cpu_s = link.all_gather(step_cpu);
+    const auto mpi_cpu_s = link.all_gather(link.mpi_cpu_seconds());
     if (!root) return 0;
     progress->finish(s.clock().time(), s.clock().step());
     sim->write_restart("transient");
@@ -291,9 +315,13 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
                        {"held_particles", held[r]},
                        {"step_s", step_s[r]},
                        {"exchange_s", exch_s[r]},
+                       {"neighbour_messages_s", neighbour_s[r]},
+                       {"allreduce_s", allreduce_s[r]},
                        {"migrated", migrated[r]},
                        {"ghosts_sent", ghosts[r]},
-                       {"cpu_s", cpu_s[r]}});
+                       {"cpu_s", cpu_s[r]},
+                       {"step_cpu_s", step_cpu_s[r]},
+                       {"mpi_cpu_s", mpi_cpu_s[r]}});
     summary["decomposition"] = {{"ranks", link.size()},  {"threads_per_rank", threads}, {"axis", split.axis},
                                 {"halo_layers", SlabSplit::kHaloLayers}, {"loop_wall_s", wall}, {"per_rank", ranks}};
     sim->write_summary(summary);

@@ -313,14 +313,16 @@ int Solver<D>::layer_of_cell(std::uint32_t cell) const {
 template <int D>
 void Solver<D>::decompose(bool restored) {
   // The longest axis of the grid, split by the particles' cost: a fluid particle gathers two neighbour
-  // blocks and runs the full pair sum; a wall particle gathers one block for a short sum (about half).
+  // blocks and runs the full pair sum; a wall particle gathers one block for a short sum. The weight of a
+  // wall particle, 0.35 of a fluid one, is the ratio of the CPU time of the two ranks of cases/dambreak_3d
+  // on 2 ranks, solved for the two unknowns (docs/notes/issue-15.md, session 4).
   int axis = 0;
   for (int d = 1; d < D; ++d)
     if (cells_.dims(d) > cells_.dims(axis)) axis = d;
   split_.axis = axis;  // layer_of_cell reads it
   std::vector<double> weight(static_cast<std::size_t>(cells_.dims(axis)), 0.0);
   for (std::size_t i = 0; i < p_.size(); ++i)
-    weight[static_cast<std::size_t>(layer_of_cell(cells_.cell_of(p_.x[i])))] += p_.is_fluid(i) ? 1.0 : 0.5;
+    weight[static_cast<std::size_t>(layer_of_cell(cells_.cell_of(p_.x[i])))] += p_.is_fluid(i) ? 1.0 : 0.35;
   split_ = split_slabs(weight, link_->size(), link_->rank(), axis);
   // Keep the slab's particles and those of the halo layers, in their global order (key = index). Moving
   // walls (a wave paddle: few particles, prescribed motion) are kept on every rank, each moving its copy:

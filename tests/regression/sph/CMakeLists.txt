@@ -46,12 +46,13 @@ gtest_discover_tests(test_sph_probe_output WORKING_DIRECTORY ${CMAKE_CURRENT_BIN
 
 # The SPH decomposed over MPI ranks (issue 15): cases/dambreak_2d and cases/dambreak_3d, shortened, on 2 and 4
 # ranks x 1 and 2 threads, compared byte for byte (every dataset of restart.h5 and particles.h5, and
-# history.csv) with the same steps in one process; the 2D one also restarts across rank counts. Every mpirun
+# history.csv) with the same steps in one process; the 2D one also restarts across rank counts and must have
+# migrated particles between ranks (the 3D one, 60 steps, has not: halo exchange only). Every mpirun
 # has --timeout and --oversubscribe (scripts/check_rank_decomposition.py).
 foreach(_dim 2d 3d)
   if(_dim STREQUAL "2d")
-    set(_steps 400)
-    set(_extra --restart)
+    set(_steps 800)  # the 4-rank runs migrate particles by then (22 at 800 steps)
+    set(_extra --restart --require-migration)
   else()
     set(_steps 60)
     set(_extra)
