@@ -64,3 +64,10 @@ foreach(_dim 2d 3d)
   set_tests_properties(sph_rank_decomposition_bitwise_${_dim} PROPERTIES LABELS integration TIMEOUT 240
     PROCESSORS 2)
 endforeach()
+# The same for cases/wave_flume_2d on 2 ranks x 1 thread, 130 steps: a moving wall (the piston wave maker,
+# held on every rank), wave-gauge probes (sampled on rank 0's gathered state at t = 0.02 s) and a damping zone.
+add_test(NAME sph_rank_decomposition_bitwise_wave_flume
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_rank_decomposition.py
+    --sph ${_sph_exe} --mpirun ${MPIEXEC_EXECUTABLE} --case ${PROJECT_SOURCE_DIR}/cases/wave_flume_2d/case.yaml
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_wave_flume --steps 130 --ranks 2 --threads 1 --timeout 100)
+set_tests_properties(sph_rank_decomposition_bitwise_wave_flume PROPERTIES LABELS integration TIMEOUT 240 PROCESSORS 2)
