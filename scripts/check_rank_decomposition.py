@@ -88,6 +88,8 @@ def main():
     ref = os.path.join(a.out, "ref")
     run(sph(ref, 1, a.steps), a.timeout)
     files = ["restart.h5", "particles.h5", "history.csv"]
+    if os.path.exists(os.path.join(ref, "relaxed.h5")):
+        files.append("relaxed.h5")  # the state at the end of the dynamic relaxation
     ok = True
     total_migrated = 0
     for r in a.ranks:

@@ -71,3 +71,9 @@ add_test(NAME sph_rank_decomposition_bitwise_wave_flume
     --sph ${_sph_exe} --mpirun ${MPIEXEC_EXECUTABLE} --case ${PROJECT_SOURCE_DIR}/cases/wave_flume_2d/case.yaml
     --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_wave_flume --steps 130 --ranks 2 --threads 1 --timeout 100)
 set_tests_properties(sph_rank_decomposition_bitwise_wave_flume PROPERTIES LABELS integration TIMEOUT 240 PROCESSORS 2)
+# Dynamic relaxation decomposed (kinetic energy summed on rank 0 from the gathered state): relaxed.h5 too.
+add_test(NAME sph_rank_decomposition_bitwise_relaxation
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_rank_decomposition.py
+    --sph ${_sph_exe} --mpirun ${MPIEXEC_EXECUTABLE} --case ${CMAKE_CURRENT_SOURCE_DIR}/decomposition_relaxed_2d.yaml
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_relaxation --steps 40 --ranks 2 3 --threads 1 --timeout 100)
+set_tests_properties(sph_rank_decomposition_bitwise_relaxation PROPERTIES LABELS integration TIMEOUT 240 PROCESSORS 2)
