@@ -43,3 +43,37 @@ add_dependencies(test_sph_probe_output wavestrike-sph)
 gtest_discover_tests(test_sph_probe_output WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS regression ENVIRONMENT "WAVESTRIKE_SPH_EXE=${_sph_exe}"
     ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")
+
+# The SPH decomposed over MPI ranks (issue 15): cases/dambreak_2d and cases/dambreak_3d, shortened, on 2 and 4
+# ranks x 1 and 2 threads, compared byte for byte (every dataset of restart.h5 and particles.h5, and
+# history.csv) with the same steps in one process; the 2D one also restarts across rank counts and must have
+# migrated particles between ranks (the 3D one, 60 steps, has not: halo exchange only). Every mpirun
+# has --timeout and --oversubscribe (scripts/check_rank_decomposition.py).
+foreach(_dim 2d 3d)
+  if(_dim STREQUAL "2d")
+    set(_steps 800)  # the 4-rank runs migrate particles by then (22 at 800 steps)
+    set(_extra --restart --require-migration)
+  else()
+    set(_steps 60)
+    set(_extra)
+  endif()
+  add_test(NAME sph_rank_decomposition_bitwise_${_dim}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_rank_decomposition.py
+      --sph ${_sph_exe} --mpirun ${MPIEXEC_EXECUTABLE} --case ${PROJECT_SOURCE_DIR}/cases/dambreak_${_dim}/case.yaml
+      --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_${_dim} --steps ${_steps} --timeout 100 ${_extra})
+  set_tests_properties(sph_rank_decomposition_bitwise_${_dim} PROPERTIES LABELS integration TIMEOUT 240
+    PROCESSORS 2)
+endforeach()
+# The same for cases/wave_flume_2d on 2 ranks x 1 thread, 130 steps: a moving wall (the piston wave maker,
+# held on every rank), wave-gauge probes (sampled on rank 0's gathered state at t = 0.02 s) and a damping zone.
+add_test(NAME sph_rank_decomposition_bitwise_wave_flume
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_rank_decomposition.py
+    --sph ${_sph_exe} --mpirun ${MPIEXEC_EXECUTABLE} --case ${PROJECT_SOURCE_DIR}/cases/wave_flume_2d/case.yaml
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_wave_flume --steps 130 --ranks 2 --threads 1 --timeout 100)
+set_tests_properties(sph_rank_decomposition_bitwise_wave_flume PROPERTIES LABELS integration TIMEOUT 240 PROCESSORS 2)
+# Dynamic relaxation decomposed (kinetic energy summed on rank 0 from the gathered state): relaxed.h5 too.
+add_test(NAME sph_rank_decomposition_bitwise_relaxation
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_rank_decomposition.py
+    --sph ${_sph_exe} --mpirun ${MPIEXEC_EXECUTABLE} --case ${CMAKE_CURRENT_SOURCE_DIR}/decomposition_relaxed_2d.yaml
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_relaxation --steps 40 --ranks 2 3 --threads 1 --timeout 100)
+set_tests_properties(sph_rank_decomposition_bitwise_relaxation PROPERTIES LABELS integration TIMEOUT 240 PROCESSORS 2)
