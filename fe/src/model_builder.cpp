@@ -80,9 +80,13 @@ unsigned dof_bits(const std::vector<std::string>& dofs, int dim) {
                   problem);
 }
 
-/// Surface nodes of a rigid shape with a tributary area (3D) or length (2D) each.
+/// Surface nodes of a rigid shape with a tributary area (3D) or length (2D) each. In 3D also the closed
+/// surface's facets (indices into pts, 4 per facet, a triangle repeating its third vertex as the crossing
+/// monitor takes it): the box's face cells; the cylinder's side quads between rings and its caps' quads
+/// between rings, with triangles to the cap's centre. Every edge is shared by exactly two facets.
 template <int D>
-void rigid_surface(const RigidShapeSpec& s, std::vector<Vec<D>>& pts, std::vector<Real>& area) {
+void rigid_surface(const RigidShapeSpec& s, std::vector<Vec<D>>& pts, std::vector<Real>& area,
+                   std::vector<std::array<int, 4>>& facets) {
   using V = Vec<D>;
   if constexpr (D == 2) {
     if (s.kind == RigidShapeSpec::Kind::circle) {
@@ -154,6 +158,24 @@ void rigid_surface(const RigidShapeSpec& s, std::vector<Vec<D>>& pts, std::vecto
                   area[node(ijk[0], ijk[1], ijk[2])] += 0.25 * cell;
                 }
       }
+      // the face cells, corners in order around the cell
+      for (int axis = 0; axis < 3; ++axis) {
+        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+        for (int side = 0; side < 2; ++side)
+          for (int i = 0; i < n[a1]; ++i)
+            for (int j = 0; j < n[a2]; ++j) {
+              std::array<int, 4> q{};
+              const int di[4] = {0, 1, 1, 0}, dj[4] = {0, 0, 1, 1};
+              for (int k = 0; k < 4; ++k) {
+                int ijk[3];
+                ijk[axis] = side * n[axis];
+                ijk[a1] = i + di[k];
+                ijk[a2] = j + dj[k];
+                q[k] = node(ijk[0], ijk[1], ijk[2]);
+              }
+              facets.push_back(q);
+            }
+      }
     } else {
       const Real r = s.radius, len = s.length;
       const int nt = std::max(8, static_cast<int>(std::ceil(2 * std::numbers::pi * r / s.node_spacing)));
@@ -177,6 +199,27 @@ void rigid_surface(const RigidShapeSpec& s, std::vector<Vec<D>>& pts, std::vecto
             pts.push_back(c + V(rr * std::cos(i * dth), rr * std::sin(i * dth), z));
             area.push_back((std::pow(rr + 0.5 * dr, 2) - std::pow(rr - 0.5 * dr, 2)) * 0.5 * dth);
           }
+      }
+      // side: ring k is pts[k nt + i]; cap `side`: its centre, then rings 1 .. nr - 1, its outer ring the
+      // side's end ring (k = 0 or nz)
+      for (int k = 0; k < nz; ++k)
+        for (int i = 0; i < nt; ++i) {
+          const int i1 = (i + 1) % nt;
+          facets.push_back({k * nt + i, k * nt + i1, (k + 1) * nt + i1, (k + 1) * nt + i});
+        }
+      for (int side = 0; side < 2; ++side) {
+        const int centre = (nz + 1) * nt + side * (1 + (nr - 1) * nt);
+        auto ring_node = [&](int ring, int i) {
+          i %= nt;
+          if (ring == nr) return (side ? nz : 0) * nt + i;
+          return centre + 1 + (ring - 1) * nt + i;
+        };
+        for (int i = 0; i < nt; ++i) {
+          const int b = ring_node(1, i), c = ring_node(1, i + 1);
+          facets.push_back({centre, b, c, c});
+          for (int ring = 1; ring < nr; ++ring)
+            facets.push_back({ring_node(ring, i), ring_node(ring + 1, i), ring_node(ring + 1, i + 1), ring_node(ring, i + 1)});
+        }
       }
     }
   }
@@ -409,7 +452,8 @@ Model<D> build_model(const CaseSpec& spec) {
     }
     std::vector<V> pts;
     std::vector<Real> area;
-    if (p.has_shape) rigid_surface<D>(p.shape, pts, area);
+    std::vector<std::array<int, 4>> facets;
+    if (p.has_shape) rigid_surface<D>(p.shape, pts, area, facets);
     const int body_id = static_cast<int>(m.bodies.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const int n = m.add_node(pts[i], part_id, false);
@@ -428,6 +472,11 @@ Model<D> build_model(const CaseSpec& spec) {
           m.interface_facets.push_back(b.nodes[i]);
           m.interface_facets.push_back(b.nodes[(i + 1) % b.nodes.size()]);
         }
+    // 3D: the closed surface of the box or cylinder (rigid_surface)
+    if constexpr (D == 3)
+      if (p.contact)
+        for (const auto& q : facets)
+          for (int k = 0; k < 4; ++k) m.interface_facets.push_back(b.nodes[q[k]]);
     b.v_cg = to_vec<D>(p.velocity);
     W w;
     if constexpr (D == 2)

@@ -3,8 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
+#include <numbers>
+#include <utility>
 
+#include "wavestrike/fe/case_spec.hpp"
+#include "wavestrike/fe/model.hpp"
 #include "wavestrike/fe/rigid/rigid_body.hpp"
 
 using wavestrike::fe::RigidBody;
@@ -51,4 +58,79 @@ TEST(RigidBody, Planar) {
   b.drift_rotation(2.0);
   EXPECT_DOUBLE_EQ(b.angle, 1.0);
   EXPECT_DOUBLE_EQ(b.rotational_energy(), 0.25);
+}
+
+namespace {
+/// A 3D rigid body's interface facets (4 node indices each, a triangle repeating its third): the summed
+/// area (0.5 |d1 x d2| is exact for planar quads and for triangles) and whether the surface is closed, every
+/// edge shared by exactly two facets.
+struct FacetSummary {
+  std::size_t facets = 0;
+  double area = 0;
+  bool watertight = true;
+  bool on_interface_nodes = true;
+};
+FacetSummary facet_summary(const wavestrike::fe::Model<3>& m) {
+  FacetSummary out;
+  const auto& f = m.interface_facets;
+  out.facets = f.size() / 4;
+  std::map<std::pair<int, int>, int> edges;
+  for (std::size_t e = 0; e < out.facets; ++e) {
+    const int* v = &f[4 * e];
+    const auto& a = m.x0[v[0]];
+    const auto& b = m.x0[v[1]];
+    const auto& c = m.x0[v[2]];
+    const auto& d = m.x0[v[3]];
+    out.area += 0.5 * (c - a).cross(d - b).norm();
+    const int nv = v[3] == v[2] ? 3 : 4;
+    for (int k = 0; k < nv; ++k) {
+      const int p = v[k], q = v[(k + 1) % nv];
+      ++edges[{std::min(p, q), std::max(p, q)}];
+    }
+    for (int k = 0; k < 4; ++k)
+      out.on_interface_nodes = out.on_interface_nodes &&
+                               std::find(m.interface_nodes.begin(), m.interface_nodes.end(), v[k]) != m.interface_nodes.end();
+  }
+  for (const auto& [edge, count] : edges) out.watertight = out.watertight && count == 2;
+  return out;
+}
+
+std::string rigid_3d_case(const std::string& shape) {
+  return "case: t\ndimension: 3\ntime: {end: 1.0, output_interval: 0.1}\nparts:\n"
+         "  - {name: b, type: rigid, mass: 10.0, shape: {" + shape + "}}\n";
+}
+}  // namespace
+
+// 3D rigid bodies send their closed surface to the water (the crossing monitor's facets).
+TEST(RigidSurface3D, CylinderFacetsCloseTheSurfaceWithThePrismsArea) {
+  // node spacing 0.4: nt = ceil(2 pi 1.5 / 0.4) = 24 around, nz = 5 along, nr = 4 rings
+  const double r = 1.5, len = 2.0;
+  const int nt = 24;
+  const auto m = wavestrike::fe::build_model<3>(wavestrike::fe::load_case_string(
+      rigid_3d_case("cylinder: {centre: [1, 2, 3], radius: 1.5, length: 2.0, node_spacing: 0.4}"), "c.yaml"));
+  const auto s = facet_summary(m);
+  EXPECT_EQ(s.facets, static_cast<std::size_t>(nt * 5 + 2 * nt * 4));
+  EXPECT_TRUE(s.watertight);
+  EXPECT_TRUE(s.on_interface_nodes);
+  // the inscribed prism: nt flat side strips of chord 2 r sin(pi / nt), two regular nt-gons
+  const double exact = nt * 2 * r * std::sin(std::numbers::pi / nt) * len + 2 * 0.5 * nt * r * r * std::sin(2 * std::numbers::pi / nt);
+  EXPECT_NEAR(s.area, exact, 1e-12 * exact);
+}
+
+TEST(RigidSurface3D, BoxFacetsCloseTheSurfaceWithItsArea) {
+  const auto m = wavestrike::fe::build_model<3>(wavestrike::fe::load_case_string(
+      rigid_3d_case("box: {centre: [0, 0, 0], size: [1.0, 0.6, 0.3], node_spacing: 0.15}"), "b.yaml"));
+  const auto s = facet_summary(m);
+  EXPECT_EQ(s.facets, static_cast<std::size_t>(2 * (7 * 4 + 4 * 2 + 2 * 7)));
+  EXPECT_TRUE(s.watertight);
+  EXPECT_TRUE(s.on_interface_nodes);
+  EXPECT_NEAR(s.area, 2 * (1.0 * 0.6 + 0.6 * 0.3 + 0.3 * 1.0), 1e-12);
+}
+
+TEST(RigidSurface3D, NoFacetsWithoutContact) {
+  const auto m = wavestrike::fe::build_model<3>(wavestrike::fe::load_case_string(
+      "case: t\ndimension: 3\ntime: {end: 1.0, output_interval: 0.1}\nparts:\n"
+      "  - {name: b, type: rigid, mass: 10.0, contact: false, shape: {box: {centre: [0, 0, 0], size: [1, 1, 1], node_spacing: 0.5}}}\n",
+      "n.yaml"));
+  EXPECT_TRUE(m.interface_facets.empty());
 }

@@ -193,6 +193,46 @@ endforeach()
 set_tests_properties(coupled_calm_buoy_2d_case_draft_error PROPERTIES
   PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
 
+# The same section with the buoy as boundary particles in the fluid's sums (issue 11): the copy differs from
+# case.yaml only in `interface: boundary_particles`, an experiment on the draft's cause (the contact layer's
+# stand-off). Same checks, validation_long.
+set(dir ${CMAKE_CURRENT_BINARY_DIR}/runs/calm_buoy_2d_case_boundary_particles)
+add_coupled_case_run(calm_buoy_2d_case_boundary_particles calm_buoy_2d/case_boundary_particles.yaml validation_long
+  5000 calm_buoy_2d_case_boundary_particles)
+foreach(figure draft_error:0.01 fairlead_tension_error:0.02 particles_through_structure:0)
+  string(REGEX REPLACE ":.*" "" fname ${figure})
+  add_test(NAME coupled_calm_buoy_2d_case_boundary_particles_${fname}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis.py
+            ${PROJECT_SOURCE_DIR}/cases/calm_buoy_2d/case_boundary_particles.yaml ${dir} --level-gauge level
+            --window 0 1 --no-plot --require ${figure})
+  set_tests_properties(coupled_calm_buoy_2d_case_boundary_particles_${fname} PROPERTIES LABELS validation_long
+    TIMEOUT 120 FIXTURES_REQUIRED calm_buoy_2d_case_boundary_particles)
+endforeach()
+# Measured (docs/notes/issue-13.md, Session 4): draft -1.58 % (3.462 m against 3.517 m; the contact potential's
+# -9.5 %), fairlead tensions -0.12 / +0.08 %, and 16 crossings in the wave (t = 13-16 s of the transient: fluid
+# particles through the 4.5 m deep boundary-particle layers of the heaving, pitching buoy, in and out). Both
+# misses are expected failures on the analysis' own FAIL line (a crash still fails).
+foreach(fname draft_error particles_through_structure)
+  set_tests_properties(coupled_calm_buoy_2d_case_boundary_particles_${fname} PROPERTIES
+    PASS_REGULAR_EXPRESSION "check ${fname}: [^\n]*: FAIL")
+endforeach()
+
+# calm_buoy (3D, the paper's scene, dp 1.5 m): 30 s coupled relaxation then 60 s of the 12 m wave; about
+# 2-3 hours on the loaded 2 cores (docs/notes/issue-13.md, Session 4): validation_long. The same references as
+# the 2D section: relaxed draft within 1 % of Archimedes with the lines' pull, fairlead tensions within 2 % of
+# the catenary, no particle through the buoy (scripts/moored_body_analysis_3d.py).
+set(dir ${CMAKE_CURRENT_BINARY_DIR}/runs/calm_buoy)
+add_coupled_case_run(calm_buoy calm_buoy/case.yaml validation_long 21600 calm_buoy)
+foreach(figure draft_error:0.01 fairlead_tension_error:0.02 particles_through_structure:0)
+  string(REGEX REPLACE ":.*" "" fname ${figure})
+  add_test(NAME coupled_calm_buoy_${fname}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis_3d.py
+            ${PROJECT_SOURCE_DIR}/cases/calm_buoy/case.yaml ${dir} --level-gauge level --window 0 1 --no-plot
+            --require ${figure})
+  set_tests_properties(coupled_calm_buoy_${fname} PROPERTIES LABELS validation_long TIMEOUT 120
+    FIXTURES_REQUIRED calm_buoy)
+endforeach()
+
 # Issue 12: the helicopter sub-floor drop (cases/subfloor_drop/dp_0.05.yaml, quarter model, 600 kg at 7.95
 # m/s; ~2 min on the shared 2 cores: validation_long). One run (a fixture), then scripts/subfloor_analysis.py:
 # no particle through the intact skin (met: 0), and the FE energy balance within 2 % (missed: 14 % at 40 ms (17 % at 4 cm, 21 % at 3 cm),
