@@ -19,8 +19,12 @@ import os
 import re
 import sys
 
-import h5py
 import numpy as np
+
+# read without HDF5's file lock: the SPH of a running job opens particles.h5 read-write at every output
+# time, and a reader holding the lock makes that open fail (it stopped a job once, docs/notes/issue-13.md)
+os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+import h5py  # noqa: E402
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -61,14 +65,17 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    # the history's time: the transient's t (phase 1); a frame's time in the xdmf is the solver's clock, which
-    # for a run with a relaxation counts the relaxation too (frames with t below the relaxation's end belong to it)
+    # a frame's time in the xdmf is the phase's clock: the relaxation's frames run from 0 to its duration, then
+    # the transient's start again from its first output time (the first drop in time marks it); the history's
+    # rows carry the same times and a phase column. Relaxation frames get a negative transient time.
     t_hist = fe["t"]
     phase = fe["phase"] if "phase" in fe else np.ones_like(t_hist)
     relax_end = float(case.get("coupling", {}).get("relaxation", {}).get("duration", 0.0))
+    drops = [k for k in range(1, len(times)) if times[k] < times[k - 1]]
+    first_transient = drops[0] if drops else (0 if relax_end == 0 else len(times))
     chosen = []
     for k, tf in enumerate(times):
-        t_tr = tf - relax_end
+        t_tr = tf if k >= first_transient else tf - relax_end
         if args.times and not (args.times[0] - 1e-9 <= t_tr <= args.times[1] + 1e-9):
             continue
         chosen.append((k, tf, t_tr))
@@ -86,8 +93,8 @@ def main():
             xf, vf = x[fluid], v[fluid]
             speed = np.linalg.norm(vf, axis=1)
             # the buoy's pose at this time (nearest history row of the same phase)
-            ph = 1 if t_tr >= 0 else 0
-            tt = t_tr if ph == 1 else tf
+            ph = 1 if k >= first_transient else 0
+            tt = tf
             cand = np.where(phase == ph)[0]
             i = cand[np.argmin(np.abs(t_hist[cand] - tt))]
             keel = np.array([fe[f"keel_centre.{c}"][i] for c in "xyz"])
@@ -114,7 +121,7 @@ def main():
             a1.set_xlim(keel[0] - 8 * r, keel[0] + 8 * r)
             a1.set_ylim(0, 36)
             a1.set_xlabel("x [m]"); a1.set_ylabel("z [m]")
-            a1.set_title(f"side view |y - {yc:g}| < {half:g} m, t = {t_tr:.1f} s (transient)" if t_tr >= 0
+            a1.set_title(f"side view |y - {yc:g}| < {half:g} m, t = {t_tr:.1f} s (transient)" if ph == 1
                          else f"side view, relaxation t = {tf:.1f} s")
             fig.colorbar(sc, ax=a1, label="speed [m/s]", fraction=0.03)
             th = np.linspace(0, 2 * np.pi, 200)

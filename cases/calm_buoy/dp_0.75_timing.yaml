@@ -22,7 +22,9 @@ motions:
 damping_zones:
   - {from: [235.5, 0, 0], to: [430.5, 0, 0], strength: 0.5}
 geometry:
-  domain: {min: [-20.0, -6.0, -6.0], max: [436.5, 42.0, 41.0]}
+  # 60 m high: calm_buoy_2d's dp 0.75 m run stopped at t = 55 s with a spray particle from the steep wave above
+  # its 41 m domain (docs/notes/issue-13.md, Session 4)
+  domain: {min: [-20.0, -6.0, -6.0], max: [436.5, 42.0, 60.0]}
   fluid:
     - difference:
         - box: {min: [0.0, 0.0, 0.0], max: [430.5, 36.0, 21.0]}

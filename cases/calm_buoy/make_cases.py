@@ -45,7 +45,10 @@ def fmt(v):
     return f"{v:.10g}"
 
 
-def case(dp, end, name, relaxation=30.0, timing_note="", output_interval=0.1):
+# The relaxation: 10 s. In a first run of case.yaml with 30 s (stopped at 7.9 s, docs/notes/issue-13.md) the
+# start's kick (the keel 0.5 dp from the particles) had decayed by 5 s to a keel steady within 2 mm and a kinetic
+# energy 1e-4 of its peak by 7.6 s; the 2D section settles as fast (its 30 s, calm_buoy_2d).
+def case(dp, end, name, relaxation=10.0, timing_note="", output_interval=0.1):
     ns, n_around = node_spacing(dp)
     zc = KEEL0 + HEIGHT / 2
     hole_r = R + dp / 2   # the hole dp/2 wider than the buoy: no particle inside the contact layer (as rising_cylinder)
@@ -102,7 +105,9 @@ motions:
 damping_zones:
   - {{from: [235.5, 0, 0], to: [430.5, 0, 0], strength: 0.5}}
 geometry:
-  domain: {{min: [-20.0, -6.0, -6.0], max: [436.5, 42.0, 41.0]}}
+  # 60 m high: calm_buoy_2d's dp 0.75 m run stopped at t = 55 s with a spray particle from the steep wave above
+  # its 41 m domain (docs/notes/issue-13.md, Session 4)
+  domain: {{min: [-20.0, -6.0, -6.0], max: [436.5, 42.0, 60.0]}}
   fluid:
     - difference:
         - box: {{min: [0.0, 0.0, 0.0], max: [{LX}, {LY}, {DEPTH}]}}

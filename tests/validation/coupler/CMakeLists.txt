@@ -192,6 +192,11 @@ endforeach()
 # passes once the draft is met. dp 0.75 m is not measured yet.
 set_tests_properties(coupled_calm_buoy_2d_case_draft_error PROPERTIES
   PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
+# dp 0.75 m, measured in session 4 (docs/notes/issue-13.md): draft -9.86 % (3.172 m against 3.519 m): no better
+# than at 1.5 m, so the stand-off is not a fixed fraction of dp. The same expected failure. (That run stopped
+# at t = 55 s: a spray particle left the 41 m domain; its fixture fails until the domain is raised.)
+set_tests_properties(coupled_calm_buoy_2d_dp_0.75_draft_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
 
 # The same section with the buoy as boundary particles in the fluid's sums (issue 11): the copy differs from
 # case.yaml only in `interface: boundary_particles`, an experiment on the draft's cause (the contact layer's
