@@ -1,7 +1,7 @@
 # calm_buoy: the paper's moored CALM buoy in 3D (Campbell & Vignjevic, section 4.4): a 400 t cylinder of D = 12 m
 # (height 6 m chosen; free draft 400 t / (rho pi 6^2) = 3.4505 m) on six lines of 200 trusses, in a 12 m regular
 # wave of period 15 s from a piston paddle, the paper's 430.5 x 36 m flume, depth 21 m; a coupled dynamic
-# relaxation (10 s, rotation held) settles the draft and the pretension, then 60 s of the wave.
+# relaxation (30 s, rotation held) settles the draft and the pretension, then 60 s of the wave.
 # Written by cases/calm_buoy/make_cases.py (edit that, not this); choices and figures in README.md.
 name: calm_buoy
 dimension: 3
@@ -55,7 +55,7 @@ structure:
   backend: fe
   case: calm_buoy_structure
   time: {max_step: 1.0e-3}
-  relaxation: {damping: 1.0, max_time: 10.0}   # the FE's damping in the coupled relaxation [1/s]
+  relaxation: {damping: 1.0, max_time: 30.0}   # the FE's damping in the coupled relaxation [1/s]
   materials:
     # w = rho A g = 1000 N/m (a chain's submerged weight), EA = 1e9 N
     chain: {type: elastic, density: 1019.368, youngs_modulus: 1e+10}
@@ -128,5 +128,5 @@ structure:
     - {name: top_centre.z, node: {at: [199.5, 18, 24]}, quantity: position, component: z}
 coupling:
   n_sub: auto
-  relaxation: {duration: 10.0, constraints: no_rotation}
+  relaxation: {duration: 30.0, constraints: no_rotation}
   window_timeout_s: 600

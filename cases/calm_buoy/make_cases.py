@@ -45,10 +45,10 @@ def fmt(v):
     return f"{v:.10g}"
 
 
-# The relaxation: 10 s. In a first run of case.yaml with 30 s (stopped at 7.9 s, docs/notes/issue-13.md) the
-# start's kick (the keel 0.5 dp from the particles) had decayed by 5 s to a keel steady within 2 mm and a kinetic
-# energy 1e-4 of its peak by 7.6 s; the 2D section settles as fast (its 30 s, calm_buoy_2d).
-def case(dp, end, name, relaxation=10.0, timing_note="", output_interval=0.1):
+# The relaxation: 30 s, as calm_buoy_2d. Session 4's dp 1.5 m run used 10 s (the buoy's kinetic energy had
+# fallen to 1e-4 of its peak by 7.6 s in a first run), but the fluid's was still 0.3 of its peak at 10 s (the
+# SPH's warning): the start's kick sloshes the 430 m flume for longer (docs/notes/issue-13.md, Session 4).
+def case(dp, end, name, relaxation=30.0, timing_note="", output_interval=0.1):
     ns, n_around = node_spacing(dp)
     zc = KEEL0 + HEIGHT / 2
     hole_r = R + dp / 2   # the hole dp/2 wider than the buoy: no particle inside the contact layer (as rising_cylinder)
