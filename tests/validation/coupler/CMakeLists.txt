@@ -192,6 +192,55 @@ endforeach()
 # passes once the draft is met. dp 0.75 m is not measured yet.
 set_tests_properties(coupled_calm_buoy_2d_case_draft_error PROPERTIES
   PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
+# dp 0.75 m, measured in session 4 (docs/notes/issue-13.md): draft -9.86 % (3.172 m against 3.519 m): no better
+# than at 1.5 m, so the stand-off is not a fixed fraction of dp. The same expected failure. (That run stopped
+# at t = 55 s: a spray particle left the 41 m domain; its fixture fails until the domain is raised.)
+set_tests_properties(coupled_calm_buoy_2d_dp_0.75_draft_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
+
+# The same section with the buoy as boundary particles in the fluid's sums (issue 11): the copy differs from
+# case.yaml only in `interface: boundary_particles`, an experiment on the draft's cause (the contact layer's
+# stand-off). Same checks, validation_long.
+set(dir ${CMAKE_CURRENT_BINARY_DIR}/runs/calm_buoy_2d_case_boundary_particles)
+add_coupled_case_run(calm_buoy_2d_case_boundary_particles calm_buoy_2d/case_boundary_particles.yaml validation_long
+  5000 calm_buoy_2d_case_boundary_particles)
+foreach(figure draft_error:0.01 fairlead_tension_error:0.02 particles_through_structure:0)
+  string(REGEX REPLACE ":.*" "" fname ${figure})
+  add_test(NAME coupled_calm_buoy_2d_case_boundary_particles_${fname}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis.py
+            ${PROJECT_SOURCE_DIR}/cases/calm_buoy_2d/case_boundary_particles.yaml ${dir} --level-gauge level
+            --window 0 1 --no-plot --require ${figure})
+  set_tests_properties(coupled_calm_buoy_2d_case_boundary_particles_${fname} PROPERTIES LABELS validation_long
+    TIMEOUT 120 FIXTURES_REQUIRED calm_buoy_2d_case_boundary_particles)
+endforeach()
+# Measured (docs/notes/issue-13.md, Session 4): draft -1.58 % (3.462 m against 3.517 m; the contact potential's
+# -9.5 %), fairlead tensions -0.12 / +0.08 %, and 16 crossings in the wave (t = 13-16 s of the transient: fluid
+# particles through the 4.5 m deep boundary-particle layers of the heaving, pitching buoy, in and out). Both
+# misses are expected failures on the analysis' own FAIL line (a crash still fails).
+foreach(fname draft_error particles_through_structure)
+  set_tests_properties(coupled_calm_buoy_2d_case_boundary_particles_${fname} PROPERTIES
+    PASS_REGULAR_EXPRESSION "check ${fname}: [^\n]*: FAIL")
+endforeach()
+
+# calm_buoy (3D, the paper's scene, dp 1.5 m): 30 s coupled relaxation then 60 s of the 12 m wave; about
+# 2-3 hours on the loaded 2 cores (docs/notes/issue-13.md, Session 4): validation_long. The same references as
+# the 2D section: relaxed draft within 1 % of Archimedes with the lines' pull, fairlead tensions within 2 % of
+# the catenary, no particle through the buoy (scripts/moored_body_analysis_3d.py).
+set(dir ${CMAKE_CURRENT_BINARY_DIR}/runs/calm_buoy)
+add_coupled_case_run(calm_buoy calm_buoy/case.yaml validation_long 21600 calm_buoy)
+foreach(figure draft_error:0.01 fairlead_tension_error:0.02 particles_through_structure:0)
+  string(REGEX REPLACE ":.*" "" fname ${figure})
+  add_test(NAME coupled_calm_buoy_${fname}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/moored_body_analysis_3d.py
+            ${PROJECT_SOURCE_DIR}/cases/calm_buoy/case.yaml ${dir} --level-gauge level --window 0 1 --no-plot
+            --require ${figure})
+  set_tests_properties(coupled_calm_buoy_${fname} PROPERTIES LABELS validation_long TIMEOUT 120
+    FIXTURES_REQUIRED calm_buoy)
+endforeach()
+# Measured at dp 1.5 m (session 4, a 10 s relaxation): draft -11.7 % (3.237 m against 3.667 m), the contact
+# layer's stand-off as in calm_buoy_2d: an expected failure on the analysis' FAIL line. Fairlead tensions met
+# (-0.26 %); particles through the buoy not yet measured (that run had no 3D facets).
+set_tests_properties(coupled_calm_buoy_draft_error PROPERTIES PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
 
 # Issue 12: the helicopter sub-floor drop (cases/subfloor_drop/dp_0.05.yaml, quarter model, 600 kg at 7.95
 # m/s; ~2 min on the shared 2 cores: validation_long). One run (a fixture), then scripts/subfloor_analysis.py:
