@@ -19,7 +19,7 @@ numerics:
 motions:
   paddle: {type: piston_wave, wave: regular, depth: 21.0, height: 12.0, period: 15.0, order: 1, ramp: 30.0}
 damping_zones:
-  - {from: [235.5, 0, 0], to: [430.5, 0, 0], strength: 0.5}
+  - {from: [235.5, 0, 0], to: [430.5, 0, 0], strength: 0.25}   # [1/s] (as run; stated as 0.5 before the damping fix of issue 11)
 geometry:
   # 60 m high: calm_buoy_2d's dp 0.75 m run stopped at t = 55 s with a spray particle from the steep wave above
   # its 41 m domain (docs/notes/issue-13.md, Session 4)
@@ -43,7 +43,7 @@ probes:
   - {name: at_buoy_down, type: wave_gauge, position: [208.5, 18], z_min: 0, z_max: 35.0, still_water_level: 21.0, interval: 0.1}
   - {name: over_buoy, type: wave_gauge, position: [199.5, 18], z_min: 23, z_max: 35.0, still_water_level: 21.0, interval: 0.1}
 relaxation:
-  damping: 2               # [1/s], fluid damping during the coupled relaxation (as calm_buoy_2d)
+  damping: 1               # [1/s], fluid damping during the coupled relaxation (as run; stated as 2 before the damping fix) (as calm_buoy_2d)
 contact:
   # the floats' contact layer (gap 0.75 dp, n = 12; docs/notes/issue-4.md); the mean hydrostatic pressure on the
   # wetted faces at draft 3.5 m: (35.2 kPa x 113 m2 keel + 17.6 kPa x 132 m2 side) / 245 m2 ~ 25.7 kPa

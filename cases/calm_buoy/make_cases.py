@@ -103,7 +103,7 @@ numerics:
 motions:
   paddle: {{type: piston_wave, wave: regular, depth: {DEPTH}, height: 12.0, period: 15.0, order: 1, ramp: 30.0}}
 damping_zones:
-  - {{from: [235.5, 0, 0], to: [430.5, 0, 0], strength: 0.5}}
+  - {{from: [235.5, 0, 0], to: [430.5, 0, 0], strength: 0.25}}   # [1/s] (as run; stated as 0.5 before the damping fix of issue 11)
 geometry:
   # 60 m high: calm_buoy_2d's dp 0.75 m run stopped at t = 55 s with a spray particle from the steep wave above
   # its 41 m domain (docs/notes/issue-13.md, Session 4)
@@ -121,7 +121,7 @@ geometry:
 probes:
 {chr(10).join(gauge_lines)}
 relaxation:
-  damping: 2               # [1/s], fluid damping during the coupled relaxation (as calm_buoy_2d)
+  damping: 1               # [1/s], fluid damping during the coupled relaxation (as run; stated as 2 before the damping fix) (as calm_buoy_2d)
 contact:
   # the floats' contact layer (gap 0.75 dp, n = 12; docs/notes/issue-4.md); the mean hydrostatic pressure on the
   # wetted faces at draft 3.5 m: (35.2 kPa x 113 m2 keel + 17.6 kPa x 132 m2 side) / 245 m2 ~ 25.7 kPa

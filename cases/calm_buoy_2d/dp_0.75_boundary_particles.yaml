@@ -21,7 +21,7 @@ numerics:
 motions:
   paddle: {type: piston_wave, wave: regular, depth: 21.0, height: 12.0, period: 15.0, order: 1, ramp: 30.0}
 damping_zones:
-  - {from: [235.5, 0], to: [430.5, 0], strength: 0.5}
+  - {from: [235.5, 0], to: [430.5, 0], strength: 0.25}   # [1/s] (as run; stated as 0.5 before the damping fix of issue 11)
 geometry:
   domain: {min: [-20.0, -6.0], max: [436.5, 41.0]}
   fluid:
@@ -43,7 +43,7 @@ probes:
 # (sph/include/wavestrike/sph/boundary_particles.hpp; issue 11) instead of the contact potential.
 interface: boundary_particles
 relaxation:
-  damping: 2               # [1/s], fluid damping during the coupled relaxation
+  damping: 1               # [1/s], fluid damping during the coupled relaxation (as run; stated as 2 before the damping fix)
 contact:
   # the floats' contact layer (gap 0.75 dp, n = 12; docs/notes/issue-4.md); mean hydrostatic pressure on the
   # wetted faces at draft 3.5 m: (35 kPa x 12 m + 17.6 kPa x 7 m) / 19 m ~ 29 kPa
