@@ -13,12 +13,19 @@
 //
 // The deck: one *STEP, NLGEOM with *DYNAMIC (EXPLICIT the target) whose period covers time.end, a node set
 // (the `interface`) with *CLOAD entries of 0 on it in directions 1..3, elements C3D8/C3D8R/C3D8I (their
-// faces on the set give the tributary areas). A 2D case (dimension: 2) is a plane-strain slab: one layer of
+// faces on the set give the tributary areas). Or shells (S4, S8R, ...; CalculiX expands each into a solid
+// through the thickness, gen3dfrom2d.f): the set holds shell nodes, which carry no *CLOAD (a *CLOAD on a
+// shell node makes gen3dforc.f tie the node, massless, to its expanded nodes by an MPC, which spoils
+// ccx's explicit dynamics: docs/notes/issue-14.md, Session 4); their forces go half to each of the two
+// expanded nodes through the face (wavestrike_ccx_fext), their position and velocity are those two
+// nodes' mean (the mid-surface), their areas come from the shell elements. A 2D case (dimension: 2) is a plane-strain slab: one layer of
 // C3D8 elements across z with u_z = 0 (*BOUNDARY) on every node; its interface nodes are the twins (x, y)
 // of both faces, one 2D node each (the force per metre split over the twins times the slab thickness).
 #include <fmt/format.h>
 #include <pthread.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <atomic>
@@ -60,6 +67,7 @@ struct CcxCase {
   std::string deck;       ///< absolute path of the .inp
   std::string interface;  ///< the node set's name, upper case (CalculiX's names are)
   int dim = 3;
+  bool energies = false;  ///< the deck asks for energy output (*EL PRINT / *EL FILE with ELSE, ELKE or ENER)
 
   static CcxCase load(const std::string& file) {
     const auto root = common::CaseNode::load_file(file);
@@ -76,11 +84,19 @@ struct CcxCase {
     c.interface = upper(s.text("interface"));
     if (c.interface.empty() || c.interface.size() > 80) s.fail("interface", "a node set name of 1 to 80 characters");
     // What can be seen without running ccx: the set and a *DYNAMIC step (names and keywords are case-free).
-    bool has_set = false, has_dynamic = false;
+    bool has_set = false, has_dynamic = false, in_el_output = false;
     std::string line;
     while (std::getline(in, line)) {
       std::string u = upper(line);
       u.erase(std::remove(u.begin(), u.end(), ' '), u.end());
+      // ccx computes its energies (nener = 1) when an element output asks for them (elprints.f, noelfiles.f)
+      if (u.rfind("**", 0) == 0) continue;
+      if (u.rfind("*", 0) == 0) in_el_output = u.rfind("*ELPRINT", 0) == 0 || u.rfind("*ELFILE", 0) == 0;
+      else if (in_el_output) {
+        std::stringstream tokens(u);
+        for (std::string key; std::getline(tokens, key, ',');)
+          if (key == "ELSE" || key == "ELKE" || key == "ENER") c.energies = true;
+      }
       if ((u.rfind("*NSET", 0) == 0 || u.rfind("*NODE", 0) == 0) && (u + ",").find("NSET=" + c.interface + ",") != std::string::npos) has_set = true;
       if (u.rfind("*DYNAMIC", 0) == 0) has_dynamic = true;
     }
@@ -108,12 +124,16 @@ struct Shared {
   std::vector<double> area;      ///< per group, m^2 (2D: m^2 per metre)
   std::vector<double> share;     ///< per group: the force on each member is F_group * share (2D: thickness / members)
   std::vector<std::array<int, 3>> entry;  ///< per member node: its *CLOAD index per direction (-1: none)
+  std::vector<std::array<int, 2>> expanded;  ///< per member node: a shell node's expanded nodes through the
+                                             ///< thickness (bottom, top), {0, 0} for a solid's node
   std::vector<int> spare_entries;         ///< further *CLOAD entries on interface nodes: held at 0
   double stable_dt = 0, tper = 0;
   int mt = 4, nk = 0, ne = 0, mi0 = 0, nstate = 0;
   bool is_explicit = true;
   double *co = nullptr, *vold = nullptr, *veold = nullptr, *accold = nullptr, *sti = nullptr, *xstate = nullptr,
-         *energy = nullptr, *theta_at_setup = nullptr;
+         *energy = nullptr, *allwk = nullptr, *theta_at_setup = nullptr;
+  bool has_energies = false;  ///< ccx computes its energies (nener == 1: *EL PRINT with ELSE/ELKE/ENER)
+  double slab_thickness = 1;  ///< 2D: the slab's thickness across z (energies per metre); 3D: 1
   // The window ccx is running.
   std::vector<double> force;      ///< per member node, 3 components, N
   std::vector<double> sub_end;    ///< the window's sub-step ends, s on the step clock (theta * tper)
@@ -197,7 +217,10 @@ class CcxBackend final : public structure::Backend {
     std::fflush(stdout);
     if (!std::freopen(g->log_file.c_str(), "w", stdout)) throw std::runtime_error("cannot write " + g->log_file);
     std::atexit(on_exit);
-    if (ctx.threads > 0) setenv("OMP_NUM_THREADS", std::to_string(ctx.threads).c_str(), 1);
+    // ccx's parallel sections run on the ccx thread one after another (wavestrike_ccx_pthread_create
+    // below): one cpu, so each is one worker, as ccx computes with one thread.
+    setenv("OMP_NUM_THREADS", "1", 1);
+    unsetenv("NUMBER_OF_CPUS");
     argv_ = {"ccx", "-i", job};
     pthread_attr_t attr;
     pthread_attr_init(&attr);
@@ -228,10 +251,18 @@ class CcxBackend final : public structure::Backend {
     x.assign(ng * dim, 0.0);
     v.assign(ng * dim, 0.0);
     for (std::size_t k = 0; k < ng; ++k) {
-      const int n = g->nodes[g->group[k]] - 1;  // the group's first member (2D: its twins move with it)
+      const std::size_t i = g->group[k];  // the group's first member (2D: its twins move with it)
+      const int n = g->nodes[i] - 1;
+      const auto [bottom, top] = g->expanded[i];
       for (int d = 0; d < dim; ++d) {
-        x[k * dim + d] = g->co[3 * n + d] + g->vold[g->mt * n + 1 + d];
-        v[k * dim + d] = g->veold[g->mt * n + 1 + d];
+        if (bottom > 0) {  // a shell node: the mid-surface, the mean of its expanded nodes through the face
+          const int b = g->mt * (bottom - 1) + 1 + d, t = g->mt * (top - 1) + 1 + d;
+          x[k * dim + d] = g->co[3 * n + d] + 0.5 * (g->vold[b] + g->vold[t]);
+          v[k * dim + d] = 0.5 * (g->veold[b] + g->veold[t]);
+        } else {
+          x[k * dim + d] = g->co[3 * n + d] + g->vold[g->mt * n + 1 + d];
+          v[k * dim + d] = g->veold[g->mt * n + 1 + d];
+        }
       }
     }
   }
@@ -271,7 +302,19 @@ class CcxBackend final : public structure::Backend {
   }
   std::int64_t time_ticks() const override { return ticks_; }
 
-  structure::Energies energies() const override { return {}; }  // ccx's energies: its .dat (*EL PRINT ELSE)
+  /// ccx's own energies at the end of its last increment (energy[0] internal, energy[1] kinetic, allwk the
+  /// external work of its loads; nonlingeo.c), computed only when the deck asks for energies (*EL PRINT
+  /// with ELSE, ELKE or ENER); 2D: per metre of the slab. The interface forces that enter as *CLOAD are part
+  /// of ccx's external work; those on expanded shell nodes are not (they bypass ccx's load vector fnext).
+  structure::Energies energies() const override {
+    structure::Energies e;
+    if (!g->has_energies || !g->energy) return e;
+    e.internal = g->energy[0] / g->slab_thickness;
+    e.kinetic = g->energy[1] / g->slab_thickness;
+    if (g->allwk && std::all_of(g->expanded.begin(), g->expanded.end(), [](const auto& p) { return p[0] == 0; }))
+      e.external_work = *g->allwk / g->slab_thickness;
+    return e;
+  }
 
   structure::Phase read_restart(const std::string& file) override {
     const auto d = common::RestartData::read(file);
@@ -317,6 +360,10 @@ class CcxBackend final : public structure::Backend {
     for (std::size_t k = 0; k + 1 < g->group.size(); ++k)
       for (int d = 0; d < g->cfg.dim; ++d) history_ << "," << g->nodes[g->group[k]] << "_" << axis[d];
     history_ << "\n";
+    if (g->cfg.energies) {  // the first row (t = 0, before ccx's first increment) is NaN
+      energies_.open(ctx_.out_dir + "/energies.csv");
+      energies_ << "t,kinetic,internal,external_work\n";
+    }
     output_row();
   }
   void output(const structure::Window& w) override {
@@ -336,6 +383,11 @@ class CcxBackend final : public structure::Backend {
     s["ccx_wall_s"] = g->ccx_wall_s;
     s["ccx_wall_s_per_increment"] = g->increments > 0 ? g->ccx_wall_s / static_cast<double>(g->increments) : 0.0;
     s["integration"] = g->is_explicit ? "explicit" : "implicit";
+    s["shell_interface_nodes"] = std::count_if(g->expanded.begin(), g->expanded.end(), [](const auto& p) { return p[0] > 0; });
+    if (g->has_energies) {
+      const auto e = energies();
+      s["energies"] = {{"kinetic", e.kinetic}, {"internal", e.internal}};
+    }
     return s;
   }
 
@@ -347,9 +399,15 @@ class CcxBackend final : public structure::Backend {
     for (double xi : x) history_ << fmt::format(",{:.12g}", xi);
     history_ << "\n";
     history_.flush();
+    if (energies_.is_open()) {  // ccx's energies (J; 2D: J/m), at the same times
+      const auto e = energies();
+      energies_ << fmt::format("{:.12g},{:.12g},{:.12g},{:.12g}\n", common::SimClock::seconds(ticks_), e.kinetic,
+                               e.internal, e.external_work);
+      energies_.flush();
+    }
   }
 
-  std::ofstream history_;
+  std::ofstream history_, energies_;
   structure::RunContext ctx_;
   std::vector<std::string> argv_;
   std::int64_t ticks_ = 0;
@@ -391,8 +449,47 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
   // Tributary areas: a quarter of each C3D8 face whose four corners are on the set (2D: faces across z only).
   static const int faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
   std::vector<double> node_area(members.size(), 0.0);
+  // Shells: CalculiX expands each into a solid through the thickness (gen3delem.f, gen3dfrom2d.f: lakon
+  // "C3D8R L" from S4R, "C3D8I L" from S4, "C3D20RL" from S8R, column 7 'L'); the element keeps its shell
+  // nodes after the solid's (kon offset ishift: 8, 11 for C3D8I's incompatible modes, 20) and shell node j
+  // has its expanded nodes at offsets j (bottom) and j + 4 (top), mid-side nodes j + 4 and j + 8.
+  // A shell node's area: a quarter of each 4-node shell on the set; an 8-node shell's lumped tributary
+  // areas on its 3 x 3 lattice of nodes, the missing centre's quarter to each mid-side node (corners A/16,
+  // mid-sides 3A/16; positive, unlike the consistent load's -A/12 and A/3).
+  std::vector<std::array<int, 2>> expanded(members.size(), {0, 0});
   for (int e = 0; e < *ne; ++e) {
-    if (ipkon[e] < 0 || std::strncmp(lakon + 8 * e, "C3D8", 4) != 0) continue;
+    if (ipkon[e] < 0 || lakon[8 * e + 6] != 'L') continue;
+    const char* l = lakon + 8 * e;
+    int ishift = 0, nope = 0;
+    if (std::strncmp(l, "C3D20", 5) == 0) ishift = 20, nope = 8;
+    else if (std::strncmp(l, "C3D8I", 5) == 0) ishift = 11, nope = 4;
+    else if (std::strncmp(l, "C3D8", 4) == 0) ishift = 8, nope = 4;
+    const ITG* en = kon + ipkon[e];
+    if (nope == 0) {  // triangles (S3 -> C3D6, S6 -> C3D15): not handled
+      const bool quadratic = std::strncmp(l, "C3D15", 5) == 0;
+      for (int j = 0; j < (quadratic ? 6 : 3); ++j)
+        if (index.count(en[(quadratic ? 15 : 6) + j]))
+          ccx_fail(lock, fmt::format("element {} ({}): a triangular shell on the interface set {} (wavestrike-ccx "
+                                     "takes 4- and 8-node shells)", e + 1, std::string(l, 8), name));
+      continue;
+    }
+    bool on = true;
+    for (int j = 0; j < nope; ++j) {
+      const auto it = index.find(en[ishift + j]);
+      if (it == index.end()) {
+        on = false;
+        continue;
+      }
+      const int bottom = en[j + (j < 4 ? 0 : 4)], top = en[j + (j < 4 ? 4 : 8)];
+      expanded[it->second] = {bottom, top};
+    }
+    if (!on) continue;
+    const double a = quad_area(co + 3 * (en[ishift] - 1), co + 3 * (en[ishift + 1] - 1), co + 3 * (en[ishift + 2] - 1),
+                               co + 3 * (en[ishift + 3] - 1));
+    for (int j = 0; j < nope; ++j) node_area[index[en[ishift + j]]] += nope == 4 ? 0.25 * a : j < 4 ? a / 16 : 3 * a / 16;
+  }
+  for (int e = 0; e < *ne; ++e) {
+    if (ipkon[e] < 0 || std::strncmp(lakon + 8 * e, "C3D8", 4) != 0 || lakon[8 * e + 6] == 'L') continue;
     const ITG* en = kon + ipkon[e];
     for (const auto& f : faces) {
       bool on = true;
@@ -410,7 +507,10 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
       for (int c : f) node_area[index[en[c]]] += 0.25 * a;
     }
   }
+  const bool has_shells = std::any_of(expanded.begin(), expanded.end(), [](const auto& p) { return p[0] > 0; });
+  if (has_shells && dim == 2) ccx_fail(lock, "shells on the interface of a 2D case (a 2D case is a slab of C3D8 elements)");
   // Groups: 3D one node each; 2D the twins of equal (x, y) across the slab.
+  g->expanded.clear();
   g->nodes.clear();
   g->group = {0};
   g->area.clear();
@@ -418,6 +518,7 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
   if (dim == 3) {
     for (std::size_t i = 0; i < members.size(); ++i) {
       g->nodes.push_back(members[i]);
+      g->expanded.push_back(expanded[i]);
       g->group.push_back(g->nodes.size());
       g->area.push_back(node_area[i]);
       g->share.push_back(1.0);
@@ -434,6 +535,7 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
       double a = 0, zmin = xy(order[k], 2), zmax = zmin;
       while (e < order.size() && xy(order[e], 0) == xy(order[k], 0) && xy(order[e], 1) == xy(order[k], 1)) {
         g->nodes.push_back(members[order[e]]);
+        g->expanded.push_back({0, 0});
         a += node_area[order[e]];
         zmin = std::min(zmin, xy(order[e], 2));
         zmax = std::max(zmax, xy(order[e], 2));
@@ -444,6 +546,7 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
         ccx_fail(lock, fmt::format("2D: interface node {} has no twin across the slab (the set holds both faces' nodes)",
                                    members[order[k]]));
       g->group.push_back(g->nodes.size());
+      g->slab_thickness = thickness;
       g->area.push_back(a / thickness);
       g->share.push_back(thickness / static_cast<double>(e - k));
       k = e;
@@ -451,8 +554,8 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
   }
   for (std::size_t k = 0; k + 1 < g->group.size(); ++k)
     if (!(g->area[k] > 0))
-      ccx_fail(lock, fmt::format("interface node {} lies on no C3D8 face of the set {} (its tributary area comes from "
-                                 "C3D8/C3D8R/C3D8I faces)", g->nodes[g->group[k]], name));
+      ccx_fail(lock, fmt::format("interface node {} lies on no C3D8 face and no shell of the set {} (its tributary area "
+                                 "comes from C3D8/C3D8R/C3D8I faces or 4- and 8-node shells)", g->nodes[g->group[k]], name));
   // The *CLOAD entries the forces go into.
   g->entry.assign(g->nodes.size(), {-1, -1, -1});
   std::map<int, std::size_t> member_of;
@@ -462,12 +565,17 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
     const auto it = member_of.find(nodeforc[2 * k]);
     const int d = ndirforc[k] - 1;
     if (it == member_of.end() || d < 0 || d > 2) continue;
+    if (g->expanded[it->second][0] > 0)
+      ccx_fail(lock, fmt::format("shell node {} of the interface set {} has a *CLOAD: give the interface's shell nodes "
+                                 "none (CalculiX ties a loaded shell node to its expanded nodes by an MPC whose massless "
+                                 "node spoils explicit dynamics; wavestrike-ccx puts the forces on the expanded nodes)",
+                                 nodeforc[2 * k], name));
     if (g->entry[it->second][d] < 0) g->entry[it->second][d] = k;
     else g->spare_entries.push_back(k);
   }
   for (std::size_t i = 0; i < g->nodes.size(); ++i)
     for (int d = 0; d < dim; ++d)
-      if (g->entry[i][d] < 0)
+      if (g->entry[i][d] < 0 && g->expanded[i][0] == 0)
         ccx_fail(lock, fmt::format("interface node {} has no *CLOAD in direction {} (the deck needs *CLOAD of 0 on {} "
                                    "in directions 1 to {})", g->nodes[i], d + 1, name, dim));
   g->force.assign(3 * g->nodes.size(), 0.0);
@@ -512,11 +620,26 @@ extern "C" void wavestrike_ccx_forces(double* xforcact) {
   for (int k : g->spare_entries) xforcact[k] = 0.0;
 }
 
+extern "C" void wavestrike_ccx_fext(double* fext, ITG* nactdof, ITG* mi) {
+  if (!g || !g->set_up) return;
+  // Half of a shell node's force on each of its expanded nodes through the face (the equal split of a
+  // load on the mid-surface); a direction without an equation (a support) takes none.
+  const int mt = mi[1] + 1;
+  for (std::size_t i = 0; i < g->nodes.size(); ++i) {
+    if (g->expanded[i][0] == 0) continue;
+    for (const int n : g->expanded[i])
+      for (int d = 0; d < 3; ++d)
+        if (const ITG eq = nactdof[mt * (n - 1) + 1 + d]; eq > 0) fext[eq - 1] += 0.5 * g->force[3 * i + d];
+  }
+}
+
 extern "C" void wavestrike_ccx_increment_end(double* theta, double* vold, double* veold, double* accold, double* sti,
-                                             double* xstate, double* energy) {
+                                             double* xstate, double* energy, double* allwk, ITG* nener) {
   if (!g || !g->set_up) return;
   std::unique_lock lock(g->m);
   g->vold = vold, g->veold = veold, g->accold = accold, g->sti = sti, g->xstate = xstate, g->energy = energy;
+  g->allwk = allwk;
+  g->has_energies = *nener == 1;
   ++g->increments;
   if (!g->ends_sub_step) return;
   *theta = g->sub_end[g->next_sub] / g->tper;  // the sub-step end itself (the sum of increments rounds)
@@ -528,6 +651,33 @@ extern "C" void wavestrike_ccx_step_end(double* theta) {
   std::unique_lock lock(g->m);
   ccx_fail(lock, fmt::format("the deck's *DYNAMIC step (period {:.6g} s) ended at t = {:.6g} s, before the coupled run's "
                              "end: give it a period of at least time.end", g->tper, *theta * g->tper));
+}
+
+// ccx's C files call these instead of pthread_create/pthread_join (build_ccx.sh renames them): the worker
+// runs at once on the calling thread, the ccx thread, and its return value waits for the join. With one
+// cpu (the launcher gives the FE one thread) ccx starts one worker per parallel section and joins it before
+// it goes on, so this is the same computation, without a thread's creation per section (about 28 per
+// explicit increment).
+namespace {
+thread_local std::map<unsigned long, void*> ccx_worker_result;
+thread_local unsigned long ccx_worker_count = 0;
+}  // namespace
+extern "C" int wavestrike_ccx_pthread_create(pthread_t* thread, const pthread_attr_t* /*attr*/,
+                                             void* (*start)(void*), void* arg) {
+  const unsigned long id = ++ccx_worker_count;
+  std::memset(thread, 0, sizeof(pthread_t));
+  std::memcpy(thread, &id, std::min(sizeof(id), sizeof(pthread_t)));
+  ccx_worker_result[id] = start(arg);
+  return 0;
+}
+extern "C" int wavestrike_ccx_pthread_join(pthread_t thread, void** result) {
+  unsigned long id = 0;
+  std::memcpy(&id, &thread, std::min(sizeof(id), sizeof(pthread_t)));
+  const auto it = ccx_worker_result.find(id);
+  if (it == ccx_worker_result.end()) return ESRCH;
+  if (result) *result = it->second;
+  ccx_worker_result.erase(it);
+  return 0;
 }
 
 int main(int argc, char** argv) {

@@ -23,10 +23,15 @@ void wavestrike_ccx_setup(double *co, ITG *nk, ITG *kon, ITG *ipkon, char *lakon
 void wavestrike_ccx_increment_start(double *theta, double *dtheta, double *tper, ITG *icutb, ITG *iexpl);
 /* After the loads of the increment's end are evaluated (tempload): the held interface forces. */
 void wavestrike_ccx_forces(double *xforcact);
-/* End of a converged increment: records the state; at the window's end hands control to the runner and
-   waits for the next window. */
+/* After the external loads of an increment are assembled (fext, by equation; nactdof maps node and
+   direction to an equation): the held interface forces on the expanded nodes of interface shell nodes,
+   which carry no *CLOAD (see ccx_backend.cpp). */
+void wavestrike_ccx_fext(double *fext, ITG *nactdof, ITG *mi);
+/* End of a converged increment: records the state (energy: ccx's internal, kinetic, contact and friction
+   energies, allwk its external work, both computed when *nener == 1); at the window's end hands control to
+   the runner and waits for the next window. */
 void wavestrike_ccx_increment_end(double *theta, double *vold, double *veold, double *accold, double *sti,
-                                  double *xstate, double *energy);
+                                  double *xstate, double *energy, double *allwk, ITG *nener);
 /* After the increment loop: the step (its *DYNAMIC period) is over. */
 void wavestrike_ccx_step_end(double *theta);
 

@@ -341,4 +341,158 @@ TEST_P(Conformance, BadInputIsRefusedBeforeTheJobStarts) {
 INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(fixtures()),
                          [](const ::testing::TestParamInfo<Fixture>& i) { return i.param.name; });
 
+#ifdef WAVESTRIKE_HAVE_CCX
+/// Rows of a CSV file without a header line, as numbers.
+std::vector<std::vector<double>> read_csv_rows_no_header(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> vals;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) vals.push_back(std::stod(cell));
+    rows.push_back(std::move(vals));
+  }
+  return rows;
+}
+
+/// Rows of a CSV file with a header line, as numbers.
+std::vector<std::vector<double>> read_csv_rows(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> vals;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) vals.push_back(std::stod(cell));
+    rows.push_back(std::move(vals));
+  }
+  return rows;
+}
+
+// CalculiX's energies through the seam: a free elastic block (the suite's plane-strain slab of one C3D8,
+// 1 m across z) whose upper nodes start at +v and lower nodes at -v along y (*INITIAL CONDITIONS,
+// TYPE=VELOCITY; no load, no gravity) vibrates in its stretching mode. Conservation law: kinetic +
+// internal energy stays the initial kinetic energy, (1/2) M v^2 per metre (ccx's explicit dynamics lumps
+// the mass on the nodes, and every node moves at |v|). The explicit central difference conserves a
+// shadow energy, not this one exactly: the tolerance 1 % allows its O((omega h)^2) oscillation (here
+// omega h ~ 0.1); the run must also turn most of the energy into strain (a stalled block would pass).
+// DISABLED_: written this session but not yet built and run (the build lock was not free before the deadline;
+// docs/notes/issue-14.md, Session 4). Enable once it has run: `conformance_tests --gtest_also_run_disabled_tests`.
+TEST(CalculixEnergies, DISABLED_VibratingBlockConservesKineticPlusInternalEnergy) {
+  const double mass = 2.0, v0 = 0.1;  // kg per metre, m/s
+  const std::string d = test_dir("calculix_energies");
+  const std::string deck = write_file(
+      d + "/block.inp",
+      "*HEADING\nwavestrike conformance: a vibrating elastic block (plane-strain slab of one C3D8)\n"
+      "*NODE, NSET=NALL\n1, 0.45, 0.95, 0.\n2, 0.55, 0.95, 0.\n3, 0.55, 1.05, 0.\n4, 0.45, 1.05, 0.\n"
+      "5, 0.45, 0.95, 1.\n6, 0.55, 0.95, 1.\n7, 0.55, 1.05, 1.\n8, 0.45, 1.05, 1.\n"
+      "*NSET, NSET=LOWER\n1, 2, 5, 6\n*NSET, NSET=UPPER\n3, 4, 7, 8\n"
+      "*ELEMENT, TYPE=C3D8, ELSET=EALL\n1, 1, 2, 3, 4, 5, 6, 7, 8\n"
+      "*MATERIAL, NAME=BLOCK\n*ELASTIC\n1.0e6, 0.3\n*DENSITY\n" + fmt_real(mass / 0.01) + "\n"
+      "*SOLID SECTION, ELSET=EALL, MATERIAL=BLOCK\n*BOUNDARY\nNALL, 3, 3\n"
+      "*INITIAL CONDITIONS, TYPE=VELOCITY\nUPPER, 2, " + fmt_real(v0) + "\nLOWER, 2, " + fmt_real(-v0) + "\n"
+      "*STEP, NLGEOM, INC=100000000\n*DYNAMIC, EXPLICIT\n1.0e-4, 1.0\n"
+      "*CLOAD\nNALL, 1, 0.\nNALL, 2, 0.\n*EL PRINT, ELSET=EALL, FREQUENCY=100000\nELSE, ELKE\n*END STEP\n");
+  const std::string c = write_file(
+      d + "/case.yaml", "name: conformance_calculix_energies\ndimension: 2\ngravity: [0, 0]\n"
+                        "time: {end: 0.2, output_interval: 0.001}\nconformance_sph: {dt: 1.0e-4, force: [0, 0]}\n"
+                        "structure:\n  backend: calculix\n  deck: " + deck + "\n  interface: NALL\n"
+                        "coupling: {n_sub: auto, window_timeout_s: 20}\n");
+  const JobResult r = launch(c, d + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = read_csv_rows(d + "/out/fe/energies.csv");  // t, kinetic, internal, external_work
+  ASSERT_GT(rows.size(), 100u);
+  const double e0 = 0.5 * mass * v0 * v0;
+  EXPECT_TRUE(std::isnan(rows.front()[1])) << "t = 0: before ccx's first increment its energies are unknown";
+  double worst = 0, most_internal = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const auto& row = rows[k];
+    ASSERT_EQ(row.size(), 4u);
+    EXPECT_TRUE(std::isfinite(row[1]) && std::isfinite(row[2])) << "t = " << row[0];
+    worst = std::max(worst, std::abs(row[1] + row[2] - e0) / e0);
+    most_internal = std::max(most_internal, row[2] / e0);
+  }
+  EXPECT_LE(worst, 0.01) << "kinetic + internal energy off the initial energy";
+  EXPECT_GE(most_internal, 0.5) << "the block must vibrate (strain energy up to most of the initial energy)";
+  std::printf("[calculix] vibrating block: %zu samples to t = %.3g s, largest |KE + IE - E0| / E0 = %.3g, "
+              "largest IE / E0 = %.3f (E0 = %.4g J/m)\n", rows.size(), rows.back()[0], worst, most_internal, e0);
+}
+
+// Shells on the interface: a free square S4R plate (0.4 m x 0.4 m, 4 x 4 elements, t = 0.02 m, rho 1000;
+// CalculiX expands each into a C3D8R through the thickness) in a 3D job under gravity and a held force F_z
+// on each of its N = 25 shell nodes (no *CLOAD: the forces enter on the expanded nodes). The handshake
+// declares the shell nodes with the shells' tributary areas (summing to the plate's area) at the
+// mid-surface. Conservation of linear momentum: the mass centre of the nodes (the lumped masses: an
+// element's eighth on each of its 8 nodes, so a shell node weighs 1, 1/2, 1/4 of an interior one inside, on
+// an edge, at a corner) moves as z0 + (N F / M - g) t^2 / 2, M = rho a^2 t, whatever the plate's
+// deformation (the same F on nodes of unequal mass bends it). The suite's rounding tolerance.
+TEST(CalculixShells, FreeS4RPlateDeclaresItsShellNodesAndItsMassCentreMovesAsNFOverMMinusG) {
+  const double g = 9.81, z0 = -0.0125, a = 0.4, t = 0.02, rho = 1000, fz = 0.5;
+  const int n = 4;
+  const std::string d = test_dir("calculix_shell_plate");
+  std::ostringstream deck;
+  deck.precision(17);
+  deck << "*HEADING\nwavestrike conformance: a free S4R plate\n*NODE, NSET=WET\n";
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) deck << 1 + i + (n + 1) * j << ", " << a * i / n << ", " << a * j / n << ", " << z0 << "\n";
+  deck << "*ELEMENT, TYPE=S4R, ELSET=EALL\n";
+  for (int j = 0, e = 1; j < n; ++j)
+    for (int i = 0; i < n; ++i, ++e) {
+      const int c = 1 + i + (n + 1) * j;
+      deck << e << ", " << c << ", " << c + 1 << ", " << c + n + 2 << ", " << c + n + 1 << "\n";
+    }
+  deck << "*MATERIAL, NAME=SOFT\n*ELASTIC\n1.0e6, 0.3\n*DENSITY\n" << rho << "\n*SHELL SECTION, ELSET=EALL, MATERIAL=SOFT\n"
+       << t << "\n*STEP, NLGEOM, INC=100000000\n*DYNAMIC, EXPLICIT\n1.0e-5, 1.0\n*DLOAD\nEALL, GRAV, " << fmt_real(g)
+       << ", 0., 0., -1.\n*END STEP\n";
+  const std::string deck_file = write_file(d + "/plate.inp", deck.str());
+  const std::string c = write_file(
+      d + "/case.yaml", "name: conformance_calculix_shells\ndimension: 3\ngravity: [0, 0, " + fmt_real(-g) + "]\n"
+                        "time: {end: 0.01, output_interval: 0.0025}\nconformance_sph: {dt: 1.0e-4, force: [0, 0, " +
+                        fmt_real(fz) + "]}\nstructure:\n  backend: calculix\n  deck: " + deck_file +
+                        "\n  interface: WET\ncoupling: {n_sub: auto, window_timeout_s: 20}\n");
+  const JobResult r = launch(c, d + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto setup = read_json(d + "/out/sph/setup.json");
+  EXPECT_EQ(setup["dim"], 3);
+  const auto ids = setup["node_ids"].get<std::vector<long long>>();
+  const std::size_t nn = ids.size();
+  ASSERT_EQ(nn, 25u);
+  double area = 0;
+  for (double x : setup["node_areas"].get<std::vector<double>>()) area += x;
+  EXPECT_NEAR(area, a * a, 1e-12);
+  const auto x0 = setup["initial_positions"].get<std::vector<double>>();
+  std::vector<double> w(nn);  // lumped mass weights: 1 inside, 1/2 on an edge, 1/4 at a corner
+  double wsum = 0;
+  for (std::size_t k = 0; k < nn; ++k) {
+    EXPECT_NEAR(x0[3 * k + 2], z0, 1e-15) << "the mid-surface";
+    const long long id = ids[k] - 1, i = id % (n + 1), j = id / (n + 1);
+    w[k] = (i == 0 || i == n ? 0.5 : 1.0) * (j == 0 || j == n ? 0.5 : 1.0);
+    wsum += w[k];
+  }
+  const double az = static_cast<double>(nn) * fz / (rho * a * a * t) - g;
+  // states.csv: window, phase, t_ticks, then x (n*3) and v (n*3)
+  const auto rows = read_csv_rows_no_header(d + "/out/sph/states.csv");
+  ASSERT_GT(rows.size(), 50u);
+  double worst = 0;
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 3 + 6 * nn);
+    const double time = row[2] * kTick, disp = 0.5 * az * time * time;
+    double zc = 0, vc = 0;
+    for (std::size_t k = 0; k < nn; ++k) {
+      zc += w[k] * row[3 + 3 * k + 2] / wsum;
+      vc += w[k] * row[3 + 3 * nn + 3 * k + 2] / wsum;
+    }
+    EXPECT_NEAR(zc, z0 + disp, 1e-9 * std::abs(disp) + 1e-12) << "t = " << time;
+    EXPECT_NEAR(vc, az * time, 1e-9 * std::abs(az * time) + 1e-12) << "t = " << time;
+    worst = std::max(worst, std::abs(zc - z0 - disp));
+  }
+  std::printf("[calculix] free S4R plate: %zu states to t = %.3g s, mass centre %.4g m down, largest error %.3g m\n",
+              rows.size(), rows.back()[2] * kTick, -0.5 * az * std::pow(rows.back()[2] * kTick, 2), worst);
+}
+#endif
+
 }  // namespace

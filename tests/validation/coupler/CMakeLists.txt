@@ -141,6 +141,14 @@ if(TARGET wavestrike-ccx)
   add_test(NAME coupled_elastic_gate_ccx_2d
     COMMAND sh -c "rm -rf '${gate_ccx_out}' && '$<TARGET_FILE:wavestrike>' run '${PROJECT_SOURCE_DIR}/cases/elastic_gate_ccx_2d/case.yaml' --out '${gate_ccx_out}' --timeout 5000 && /usr/bin/python3 '${PROJECT_SOURCE_DIR}/cases/elastic_gate_ccx_2d/check.py' '${gate_ccx_out}'")
   set_tests_properties(coupled_elastic_gate_ccx_2d PROPERTIES LABELS validation_long TIMEOUT 5400 RUN_SERIAL TRUE)
+  # plate_hydrostatic_3d with the plate in CalculiX (10 x 10 S8R, expanded to C3D20R): centre deflection over
+  # 0.2-0.4 s within 5 % of Timoshenko's -2.635e-4 m and the water's force within 1 % of its weight (check.py
+  # holds the thresholds). 504 000 ccx increments, about 75 min on the loaded 2-core machine; its outcome over
+  # 0.2-0.4 s is unmeasured (docs/notes/issue-14.md, Session 4: the run was stopped at 0.2 s).
+  set(plate_ccx_out ${CMAKE_CURRENT_BINARY_DIR}/runs/plate_hydrostatic_ccx_3d)
+  add_test(NAME coupled_plate_hydrostatic_ccx_3d
+    COMMAND sh -c "rm -rf '${plate_ccx_out}' && '$<TARGET_FILE:wavestrike>' run '${PROJECT_SOURCE_DIR}/cases/plate_hydrostatic_ccx_3d/case.yaml' --out '${plate_ccx_out}' --timeout 9000 && /usr/bin/python3 '${PROJECT_SOURCE_DIR}/cases/plate_hydrostatic_ccx_3d/check.py' '${plate_ccx_out}'")
+  set_tests_properties(coupled_plate_hydrostatic_ccx_3d PROPERTIES LABELS validation_long TIMEOUT 9500 RUN_SERIAL TRUE)
 endif()
 
 # Issue 13, moorings (docs/notes/issue-13-moorings.md). floating_box_waves_2d/moored_still.yaml: the box on two
