@@ -380,8 +380,12 @@ std::vector<std::vector<double>> read_csv_rows(const std::string& file) {
 // the mass on the nodes, and every node moves at |v|). The explicit central difference conserves a
 // shadow energy, not this one exactly: the tolerance 1 % allows its O((omega h)^2) oscillation (here
 // omega h ~ 0.1); the run must also turn most of the energy into strain (a stalled block would pass).
-// DISABLED_: written this session but not yet built and run (the build lock was not free before the deadline;
-// docs/notes/issue-14.md, Session 4). Enable once it has run: `conformance_tests --gtest_also_run_disabled_tests`.
+// DISABLED_ because it fails, and the failure is ccx's (docs/notes/issue-14.md, Session 4): run with
+// `conformance_tests --gtest_also_run_disabled_tests --gtest_filter='CalculixEnergies*'` it gives
+// largest |KE + IE - E0| / E0 = 0.671 (IE reaches 0.982 E0): ccx's energy[1] is the kinetic energy of the
+// consistent mass matrix (a third of the lumped one for this linear velocity field: 3 KE + IE = E0 within
+// 0.7 % at every sample), while its explicit dynamics integrates with the lumped masses. Passing needs the
+// kinetic energy from ccx's lumped mass vector, which the hooks do not see yet.
 TEST(CalculixEnergies, DISABLED_VibratingBlockConservesKineticPlusInternalEnergy) {
   const double mass = 2.0, v0 = 0.1;  // kg per metre, m/s
   const std::string d = test_dir("calculix_energies");
