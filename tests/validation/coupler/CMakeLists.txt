@@ -143,7 +143,7 @@ if(TARGET wavestrike-ccx)
   set_tests_properties(coupled_elastic_gate_ccx_2d PROPERTIES LABELS validation_long TIMEOUT 5400 RUN_SERIAL TRUE)
   # plate_hydrostatic_3d with the plate in CalculiX (10 x 10 S8R, expanded to C3D20R): centre deflection over
   # 0.2-0.4 s within 5 % of Timoshenko's -2.635e-4 m and the water's force within 1 % of its weight (check.py
-  # holds the thresholds). 504 000 ccx increments, about 75 min on the loaded 2-core machine; its outcome over
+  # holds the thresholds). 504 000 ccx increments, about 87 min projected on the loaded 2-core machine; its outcome over
   # 0.2-0.4 s is unmeasured (docs/notes/issue-14.md, Session 4: stopped at 0.137 s, it
   # started with a tenth of the weight on the plate: the 10 x 10 mesh puts nodes every dp, too coarse for the contact).
   set(plate_ccx_out ${CMAKE_CURRENT_BINARY_DIR}/runs/plate_hydrostatic_ccx_3d)
