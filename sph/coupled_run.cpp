@@ -74,6 +74,34 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   }
   if (root && !crossing.active())
     spdlog::info("the structure sent no interface facets: particles through the structure are not counted");
+  // Failed (eroded) facets leave the interface (issue 12): a node's contact volume is its tributary area's
+  // share of the facets that still stand, area x (standing facets / facets) at the node (equal for the
+  // equal quads of a shell mesh), so the nodes of a torn-out panel stop holding the fluid.
+  std::vector<int> facets_at_node(nn, 0), standing_at_node(nn, 0);
+  for (std::int32_t k : setup.facets) ++facets_at_node[static_cast<std::size_t>(k)];
+  std::size_t failed_facets = 0;
+  double first_failure_t = -1;
+  auto apply_facet_mask = [&](const std::vector<std::uint8_t>& active, double t) {
+    if (active.empty() && failed_facets == 0) return;  // every facet stands, as before
+    if (root) crossing.set_active(active);
+    const int nv = CrossingMonitor<D>::kFacetVertices;
+    std::fill(standing_at_node.begin(), standing_at_node.end(), 0);
+    std::size_t failed = 0;
+    for (std::size_t f = 0; f * nv < setup.facets.size(); ++f) {
+      const bool stands = active.empty() || active[f];
+      failed += !stands;
+      if (stands)
+        for (int k = 0; k < nv; ++k) ++standing_at_node[static_cast<std::size_t>(setup.facets[f * nv + k])];
+    }
+    if (failed > failed_facets && root)
+      spdlog::info("t = {:.6g} s: {} interface facet{} failed (eroded): out of the interface", t, failed,
+                   failed > 1 ? "s have" : " has");
+    if (failed > 0 && first_failure_t < 0) first_failure_t = t;
+    failed_facets = failed;
+    for (std::size_t i = 0; i < nn; ++i)
+      if (facets_at_node[i] > 0)
+        nodes.volume[i] = setup.node_areas[i] * c.contact.dp_avg * standing_at_node[i] / facets_at_node[i];
+  };
   bool spacing_checked = false;
   double max_facet_edge = 0;
   double crossing_t0 = 0, crossing_dt = 0;
@@ -121,7 +149,8 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                        {"fluid_momentum_x", D == 2 ? "kg/s" : "kg m/s"},
                        {"fluid_momentum_y", D == 2 ? "kg/s" : "kg m/s"},
                        {"fluid_momentum_z", D == 2 ? "kg/s" : "kg m/s"},
-                       {"particles_through_structure", "particles"}});
+                       {"particles_through_structure", "particles"},
+                       {"particles_through_openings", "particles"}});
     sim->write_fields();
   }
 
@@ -148,7 +177,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   // 10-30 % above the force the FE received; the free-block test 1.6 % below): it is never reported.
   struct PendingRow {
     std::vector<double> shared;   // the Simulation's columns (kinetic energy: [1]), at the row's time
-    std::array<double, 9> extra;  // phase, contact force (filled in the next window), work, momentum, crossings
+    std::array<double, 10> extra;  // phase, contact force (filled in the next window), work, momentum, crossings, openings
     bool ends_relaxation;  // the relaxation's last row: its force and energy are the relaxed state's
   };
   std::optional<PendingRow> pending_row;
@@ -158,7 +187,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   double relaxation_peak_ke = 0;
   std::optional<std::pair<double, Vec<D>>> relaxation_end;  // kinetic energy, contact force
   auto write_row = [&](const PendingRow& pending, const Vec<D>& total) {
-    std::array<double, 9> row = pending.extra;
+    std::array<double, 10> row = pending.extra;
     const double ke = pending.shared[1];
     if (row[0] == 0.0) relaxation_peak_ke = std::max(relaxation_peak_ke, ke);
     if (pending.ends_relaxation) {
@@ -179,6 +208,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     row[2] = total[1];
     row[3] = D == 3 ? total[D - 1] : 0.0;
     row[8] = static_cast<double>(crossing.total());  // through the row's window: checked before the row is written
+    row[9] = static_cast<double>(crossing.through_openings());
     sim->write_history_row(pending.shared, std::vector<double>(row.begin(), row.end()));
   };
   while (auto st = part.receive_interface()) {
@@ -210,6 +240,11 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
           nodes.x[j][d] = st->positions[j * D + d];
           nodes.v[j][d] = st->velocities[j * D + d];
         }
+      try {
+        apply_facet_mask(st->facet_active, st->t());
+      } catch (const std::exception& e) {
+        part.abort(fmt::format("window {}: {}", st->window, e.what()));
+      }
       if (crossing.window_open()) check_crossings(nodes.x);
       if (!spacing_checked && crossing.active()) {
         // Interface spacing (issue 12): the contact potential acts from the nodes only, so a facet edge longer
@@ -276,7 +311,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
       if (pp.is_fluid(i)) momentum += pp.mass[i] * pp.v[i];
     pending_row = PendingRow{sim->history_values(),
                              {phase == Phase::relaxation ? 0.0 : 1.0, 0.0, 0.0, 0.0, work_total, momentum[0],
-                              momentum[1], D == 3 ? momentum[D - 1] : 0.0, 0.0},
+                              momentum[1], D == 3 ? momentum[D - 1] : 0.0, 0.0, 0.0},
                              phase == Phase::relaxation && w.ends_phase};
   }
   bool render = false;
@@ -318,7 +353,10 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                                 {"too_coarse", max_facet_edge > c.dp * (1 + 1e-9)}};
       s["structure_crossing"] = {{"facets", crossing.facet_count()},
                                  {"mode", c.checks.structure_crossing_fatal ? "fatal" : "count"},
-                                 {"first", first}};
+                                 {"first", first},
+                                 {"failed_facets", failed_facets},
+                                 {"first_facet_failure_s", first_failure_t >= 0 ? nlohmann::json(first_failure_t) : nlohmann::json(nullptr)},
+                                 {"particles_through_openings", crossing.through_openings()}};
     }
     if (relaxation_end) {
       nlohmann::json f = nlohmann::json::array();

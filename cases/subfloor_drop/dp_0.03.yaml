@@ -29,6 +29,10 @@ contact:
 structure:
   backend: fe
   case: subfloor_drop_structure
+  # the shells' step strain in the mid-step geometry (Hughes & Winget): with the rates at x^n the elements'
+  # sigma:d_eps tally ran 676 J (14 %) above the work of their nodal forces under the water's window-held
+  # contact forces (docs/notes/issue-12.md, Session 4); at x^(n-1/2) the balance closes to 2e-5
+  time: {shell_strain_geometry: midstep}
   materials:
     # 2024-T3 (MMPDS): E 72 GPa, nu 0.33, yield 345 MPa, ultimate 483 MPa at 18 % elongation (piecewise)
     al2024t3: {type: j2, density: 2780.0, youngs_modulus: 72.0e9, poisson_ratio: 0.33,

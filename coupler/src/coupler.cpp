@@ -292,6 +292,9 @@ void Run::loop() {
                        st.t_ticks, phase_name(want_phase), schedule_.t_ticks()));
     check_node_array(st.positions, "a position", "fe");
     check_node_array(st.velocities, "a velocity", "fe");
+    if (!st.facet_active.empty() && st.facet_active.size() * (setup_.dim == 2 ? 2 : 4) != setup_.facets.size())
+      fail(fmt::format("fe sent a facet mask of {} entries; the interface has {} facets", st.facet_active.size(),
+                       setup_.facets.size() / (setup_.dim == 2 ? 2 : 4)));
     fe_times_.compute_s = st.compute_s;
     fe_times_.wait_s = st.wait_s;
     if (have_row) row.work_structure = interface_work(forces_prev, x_prev, st.positions);
@@ -307,6 +310,7 @@ void Run::loop() {
     // Moved, not copied, through the message and back: with 1e5 nodes each copy is megabytes.
     is.positions = std::move(st.positions);
     is.velocities = std::move(st.velocities);
+    is.facet_active = std::move(st.facet_active);
     sph_.send(MessageKind::interface_state, encode(is));
     st.positions = std::move(is.positions);
     FluidForces ff = expect(sph_, fe_, MessageKind::fluid_forces, window_, decode_fluid_forces,

@@ -1,8 +1,8 @@
 // Builds the discrete model of a case: meshes from the primitives, lumped masses, rigid bodies with their
 // slaved surface nodes, boundary conditions, loads, springs and the contact interface.
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -42,6 +42,20 @@ int Model<D>::add_node(const V& p, int part, bool rotation) {
 }
 
 namespace {
+
+/// A node of a contact part joins the interface once: a node that two contact parts share (the keel of a
+/// wedge of two beams, the joint of two skins) adds the second part's tributary area to its entry.
+/// `index_of`: model node -> its entry in m.interface_nodes.
+template <int D>
+void add_interface_node(Model<D>& m, std::map<int, std::size_t>& index_of, int node, Real area) {
+  const auto [it, added] = index_of.emplace(node, m.interface_nodes.size());
+  if (!added) {
+    m.interface_area[it->second] += area;
+    return;
+  }
+  m.interface_nodes.push_back(node);
+  m.interface_area.push_back(area);
+}
 
 template <int D>
 Vec<D> to_vec(const Point3& p) {
@@ -270,6 +284,8 @@ Model<D> build_model(const CaseSpec& spec) {
   Model<D> m;
   m.curves = spec.curves;
   m.gravity = to_vec<D>(spec.gravity);
+  if constexpr (D == 3) m.shells.midstep_strain = spec.shell_midstep_strain;
+  std::map<int, std::size_t> interface_index;  // model node -> its interface entry (add_interface_node)
   auto curve_id = [&](const std::string& n) {
     for (std::size_t i = 0; i < spec.curves.size(); ++i)
       if (spec.curves[i].name == n) return static_cast<int>(i);
@@ -417,8 +433,7 @@ Model<D> build_model(const CaseSpec& spec) {
       b.nodes.push_back(n);
       b.offsets.push_back(frame.transpose() * (pts[i] - b.x_cg));
       if (p.contact) {
-        m.interface_nodes.push_back(n);
-        m.interface_area.push_back(area[i]);
+        add_interface_node(m, interface_index, n, area[i]);
       }
     }
     // 2D outlines are closed loops of consecutive nodes (polygon edges, circle chords)
@@ -427,6 +442,7 @@ Model<D> build_model(const CaseSpec& spec) {
         for (std::size_t i = 0; i < b.nodes.size(); ++i) {
           m.interface_facets.push_back(b.nodes[i]);
           m.interface_facets.push_back(b.nodes[(i + 1) % b.nodes.size()]);
+          m.interface_facet_shell.push_back(-1);
         }
     b.v_cg = to_vec<D>(p.velocity);
     W w;
@@ -506,11 +522,13 @@ Model<D> build_model(const CaseSpec& spec) {
       }
       if (p.contact) {
         for (std::size_t k = 0; k < ids.size(); ++k) {
-          m.interface_nodes.push_back(ids[k]);
-          m.interface_area.push_back(trib[k]);
+          add_interface_node(m, interface_index, ids[k], trib[k]);
         }
-        for (const auto& corner : quads)
-          for (int k = 0; k < 4; ++k) m.interface_facets.push_back(ids[corner[k]]);
+        const int first_shell = static_cast<int>(m.shells.size() - quads.size());
+        for (std::size_t q = 0; q < quads.size(); ++q) {
+          for (int k = 0; k < 4; ++k) m.interface_facets.push_back(ids[quads[q][k]]);
+          m.interface_facet_shell.push_back(first_shell + static_cast<int>(q));
+        }
       }
     }
   }
@@ -649,12 +667,12 @@ Model<D> build_model(const CaseSpec& spec) {
       }
       if (p.contact) {
         for (std::size_t k = 0; k < ids.size(); ++k) {
-          m.interface_nodes.push_back(ids[k]);
-          m.interface_area.push_back(trib[k]);
+          add_interface_node(m, interface_index, ids[k], trib[k]);
         }
         for (const auto& sg : segs) {
           m.interface_facets.push_back(ids[sg[0]]);
           m.interface_facets.push_back(ids[sg[1]]);
+          m.interface_facet_shell.push_back(-1);
         }
       }
     }

@@ -112,7 +112,7 @@ nlohmann::json Simulation<D>::summary(const std::string& status, const std::stri
   s["energies"] = {{"kinetic_J", e.kinetic}, {"internal_J", e.internal}, {"internal_elastic_J", e.elastic()},
                    {"internal_plastic_J", e.plastic}, {"hourglass_J", e.hourglass},
                    {"external_work_J", e.external_work}, {"interface_work_J", e.interface_work},
-                   {"eroded_J", e.eroded}, {"damping_work_J", e.damping_work},
+                   {"eroded_J", e.eroded}, {"damping_work_J", e.damping_work}, {"element_work_J", e.element_work},
                    {"energy_balance_error", e.balance_error()}};
   if (model.shells.size()) {
     double max_ep = 0;

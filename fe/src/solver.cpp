@@ -113,7 +113,7 @@ void Solver<D>::reset_energy_baseline() {
   e.plastic = plastic;
   e.hourglass = hourglass;
   e.eroded = eroded;
-  e.external_work = e.interface_work = e.damping_work = 0;
+  e.external_work = e.interface_work = e.damping_work = e.element_work = 0;
   e.initial = e.kinetic + e.internal + e.hourglass + e.eroded;
   damping_acc_ = 0;
   damper_baseline_ = 0;
@@ -362,7 +362,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   // Undamped, and the damping forces of the last step were zero: every damping term is exactly 0, so the pass
   // leaves damp_prev_ / damp_rot_prev_ alone (two arrays fewer to stream through).
   const bool damped = !(c == 0 && nodal_damping_zero_);
-  const auto node_sums = chunked_sum<6>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 6>& acc)
+  const auto node_sums = chunked_sum<7>(n_nodes, sum_scratch_, [&](long n, std::array<Real, 7>& acc)
                                                                      __attribute__((always_inline)) {
     Real& w_ext = acc[0];
     Real& w_if = acc[1];
@@ -401,6 +401,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
     w_ext += 0.5 * (m.f_work_prev[n] + f_work).dot(dt_prev_ * v_old);
     m.f_work_prev[n] = f_work;
     w_if += m.f_interface[n].dot(v_bar) * dt_avg;
+    acc[6] += 0.5 * m.f_int[n].dot(dt * v_new + dt_prev_ * v_old);
     ke_new += 0.5 * m.mass[n] * v_new.squaredNorm();
     // at a start the leapfrog's v^{-1/2} is v0 - a dt/2 = 2 v0 - v^{1/2} (see the baseline note below)
     ke_cross += 0.5 * m.mass[n] * v_new.dot(starting ? V(2 * v_old - v_new) : v_old);
@@ -414,6 +415,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
       for (int k = 0; k < R; ++k)
         w_new[k] = (fx >> (D + k) & 1u) ? 0.0 : (d_minus * w_old[k] + dt_avg * mo[k] / m.rot_inertia[n]) / d_plus;
       m.omega[n] = w_new;
+      acc[6] += 0.5 * m.m_int[n].dot(dt * w_new + dt_prev_ * w_old);
       const W w_bar = 0.5 * (w_old + w_new);
       W mr = W::Zero(), damp_r = W::Zero();
       for (int k = 0; k < R; ++k) {
@@ -440,6 +442,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   ke_new = node_sums[3];
   ke_cross = node_sums[4];
   const bool non_finite_node = node_sums[5] > 0;
+  Real w_elem = node_sums[6];
   nodal_damping_zero_ = c == 0;  // (damp_prev_ now holds the zeros of this step, or kept those of the last)
 
   // ---- rigid bodies ----
@@ -471,6 +474,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
         v_new[k] = (d_minus * v_old[k] + dt_avg * f[k] / b.mass) / d_plus;
     }
     b.acceleration = (v_new - v_old) / dt_avg;
+    for (int n : b.nodes) w_elem += 0.5 * m.f_int[n].dot(dt * v_new + dt_prev_ * v_old);  // rotations fixed (tie)
     b.v_cg = v_new;
     const unsigned rot_bits = b.prescribed ? ((1u << R) - 1u) : (fx >> D);
     b.angular_momentum = (d_minus * l_old + dt_avg * tau) / d_plus;
@@ -555,6 +559,7 @@ void Solver<D>::step_ticks(std::int64_t dt_ticks) {
   energies_.hourglass = hourglass;
   energies_.external_work += w_ext;
   energies_.interface_work += w_if;
+  energies_.element_work += w_elem;
   damping_acc_ += w_damp;
   energies_.damping_work = damping_acc_ + damper - damper_baseline_;
   ke_half_ = ke_new;
@@ -736,7 +741,8 @@ void Solver<D>::write_restart(const std::string& path) const {
   d.integers["clock"] = {ticks_, steps_, element_steps_, phase_ == Phase::relaxation ? 1 : 0};
   d.reals["scalars"] = {dt_prev_, ke_half_, damping_, energies_.kinetic, energies_.internal, energies_.plastic,
                         energies_.hourglass, energies_.external_work, energies_.interface_work,
-                        energies_.damping_work, energies_.initial, dt_initial_, damping_acc_, damper_baseline_};
+                        energies_.damping_work, energies_.initial, dt_initial_, damping_acc_, damper_baseline_,
+                        energies_.element_work};
   d.reals["x"] = flat(m.x);
   d.reals["v"] = flat(m.v);
   d.reals["rot"] = flat(m.rot);
@@ -833,6 +839,7 @@ void Solver<D>::read_restart(const std::string& path) {
   dt_initial_ = sc.at(11);
   damping_acc_ = sc.at(12);
   damper_baseline_ = sc.at(13);
+  energies_.element_work = sc.size() > 14 ? sc[14] : 0.0;
   auto unflat = [&](const std::string& name, auto& vecs) {
     const auto& a = d.real_array(name);
     std::size_t i = 0;

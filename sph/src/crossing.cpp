@@ -122,6 +122,14 @@ std::optional<Real> CrossingMonitor<D>::test(int f, const Vec<D>& p0, const Vec<
 }
 
 template <int D>
+void CrossingMonitor<D>::set_active(const std::vector<std::uint8_t>& active) {
+  if (!active.empty() && active.size() != facet_count())
+    throw std::invalid_argument("CrossingMonitor: a facet mask of " + std::to_string(active.size()) + " entries for " +
+                                std::to_string(facet_count()) + " facets");
+  active_.assign(active.begin(), active.end());
+}
+
+template <int D>
 std::size_t CrossingMonitor<D>::end_window(const ParticleSet<D>& p, const std::vector<Vec<D>>& nodes_now) {
   if (!active() || !open_) return 0;
   open_ = false;
@@ -187,12 +195,12 @@ std::size_t CrossingMonitor<D>::end_window(const ParticleSet<D>& p, const std::v
   }
   std::sort(bins_.begin(), bins_.end());
 
-  std::size_t count = 0;
+  std::size_t count = 0, openings = 0;
   std::optional<StructureCrossing<D>> best;
 #pragma omp parallel
   {
     std::optional<StructureCrossing<D>> mine;
-#pragma omp for reduction(+ : count) schedule(static)
+#pragma omp for reduction(+ : count, openings) schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       const auto id = static_cast<std::size_t>(p.id[i]);
       if (!p.is_fluid(i) || id >= x_start_.size() || !fluid_[id]) continue;
@@ -200,19 +208,27 @@ std::size_t CrossingMonitor<D>::end_window(const ParticleSet<D>& p, const std::v
       if (key < 0) continue;
       auto range = std::equal_range(bins_.begin(), bins_.end(), std::pair<std::int64_t, std::int32_t>(key, 0),
                                     [](const auto& a, const auto& b) { return a.first < b.first; });
+      bool through_opening = false;
       for (auto it = range.first; it != range.second; ++it) {
         const auto t = test(it->second, x_start_[id], p.x[i], nodes_start_, nodes_now);
         if (!t) continue;
+        if (!active_.empty() && !active_[static_cast<std::size_t>(it->second)]) {
+          through_opening = true;  // a failed facet: an opening, unless the path crosses a standing one too
+          continue;
+        }
+        through_opening = false;
         ++count;
         if (!mine || p.id[i] < mine->particle)
           mine = StructureCrossing<D>{p.id[i], it->second, x_start_[id] + *t * (p.x[i] - x_start_[id]), *t};
         break;  // a particle counts once per window
       }
+      if (through_opening) ++openings;
     }
 #pragma omp critical(wavestrike_crossing_first)
     if (mine && (!best || mine->particle < best->particle)) best = mine;
   }
   total_ += static_cast<std::int64_t>(count);
+  through_openings_ += static_cast<std::int64_t>(openings);
   if (best && !first_) first_ = best;
   last_ = best;
   return count;

@@ -417,7 +417,8 @@ Window Participant::send_forces(std::span<const double> forces, double dt_sph, d
 }
 
 std::optional<Window> Participant::exchange_structure(std::span<const double> positions,
-                                                      std::span<const double> velocities, double dt_fe) {
+                                                      std::span<const double> velocities, double dt_fe,
+                                                      std::span<const std::uint8_t> facet_active) {
   Impl& m = *impl_;
   if (m.comms_.role != Role::fe) m.fail("exchange_structure() is for the FE side");
   if (!m.initialized_ || m.ended_) m.fail("exchange_structure() before initialize() or after the run ended");
@@ -428,6 +429,10 @@ std::optional<Window> Participant::exchange_structure(std::span<const double> po
     m.check_finite(positions, "the position");
     m.check_finite(velocities, "the velocity");
     m.check_dt(dt_fe, "dt_fe");
+    const std::size_t per = m.hello_.dim == 2 ? 2 : 4;
+    if (!facet_active.empty() && facet_active.size() * per != m.hello_.facets.size())
+      m.fail(fmt::format("the facet mask has {} entries; the interface has {} facets", facet_active.size(),
+                         m.hello_.facets.size() / per));
     StructureState s;
     s.window = m.outgoing_window();
     s.phase = m.phase_;
@@ -435,6 +440,7 @@ std::optional<Window> Participant::exchange_structure(std::span<const double> po
     s.positions.assign(positions.begin(), positions.end());
     s.velocities.assign(velocities.begin(), velocities.end());
     s.dt_fe = dt_fe;
+    s.facet_active.assign(facet_active.begin(), facet_active.end());
     s.compute_s = m.compute_s_;
     s.wait_s = m.wait_s_;
     m.link_.send(MessageKind::structure_state, encode(s));

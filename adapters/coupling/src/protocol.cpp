@@ -184,6 +184,7 @@ Bytes encode(const StructureState& m) {
   w.put_array(m.positions);
   w.put_array(m.velocities);
   w.put<double>(m.dt_fe);
+  w.put_array(m.facet_active);
   w.put<double>(m.compute_s);
   w.put<double>(m.wait_s);
   return w.take();
@@ -199,6 +200,7 @@ StructureState decode_structure_state(std::span<const std::byte> bytes) {
   m.positions = r.get_array<double>("positions");
   m.velocities = r.get_array<double>("velocities");
   m.dt_fe = r.get<double>("dt_fe");
+  m.facet_active = r.get_array<std::uint8_t>("facet_active");
   m.compute_s = r.get<double>("compute_s");
   m.wait_s = r.get<double>("wait_s");
   r.finish();
@@ -213,6 +215,7 @@ Bytes encode(const InterfaceState& m) {
   w.put<std::uint8_t>(m.constraints_active ? 1 : 0);
   w.put_array(m.positions);
   w.put_array(m.velocities);
+  w.put_array(m.facet_active);
   return w.take();
 }
 
@@ -226,6 +229,7 @@ InterfaceState decode_interface_state(std::span<const std::byte> bytes) {
   m.constraints_active = r.get<std::uint8_t>("constraints_active") != 0;
   m.positions = r.get_array<double>("positions");
   m.velocities = r.get_array<double>("velocities");
+  m.facet_active = r.get_array<std::uint8_t>("facet_active");
   r.finish();
   return m;
 }

@@ -60,6 +60,7 @@ int run_job(coupling::Participant& part, Backend& b, const RunContext& ctx) {
     }
   };
   std::vector<double> pos, vel;
+  std::vector<std::uint8_t> facet_active;
   std::int64_t windows = 0, sub_steps = 0;
   Phase phase = part.setup().relaxation_ticks > 0 ? Phase::relaxation : Phase::transient;
   double dt_fe_sent = 0;
@@ -67,13 +68,14 @@ int run_job(coupling::Participant& part, Backend& b, const RunContext& ctx) {
     b.start();
     if (phase == Phase::relaxation) b.set_relaxation(true);
     b.interface_state(pos, vel);
+    b.facet_mask(facet_active);
     dt_fe_sent = b.stable_time_step();
   });
   for (;;) {
     // Outside the guard: a test's injected exception must escape as a real one would (Participant's
     // terminate handler then stops the job).
     if (b.before_exchange(part) && !pos.empty()) pos[0] = std::nan("");
-    auto w = part.exchange_structure(pos, vel, dt_fe_sent);
+    auto w = part.exchange_structure(pos, vel, dt_fe_sent, facet_active);
     if (!w) break;
     // Never step past the stable step this window was planned with (Window::sub_step_violation).
     if (const std::string bad = w->sub_step_violation(dt_fe_sent); !bad.empty()) part.abort(bad);
@@ -96,6 +98,7 @@ int run_job(coupling::Participant& part, Backend& b, const RunContext& ctx) {
     guarded([&] {
       dt_fe_sent = b.stable_time_step();
       b.interface_state(pos, vel);
+      b.facet_mask(facet_active);
       if (w->write_output || w->ends_phase || w->ends_run) b.output(*w);
       // At the relaxation's end (relaxed.h5 too), periodically in the transient, and at the end:
       // restart.h5 is then a state the job can be resumed from (wavestrike run --resume).

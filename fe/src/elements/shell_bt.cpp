@@ -159,17 +159,58 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
     const Real inv2a = 1 / (2 * a);
     const Real b1[4] = {(yh[1] - yh[3]) * inv2a, (yh[2] - yh[0]) * inv2a, (yh[3] - yh[1]) * inv2a, (yh[0] - yh[2]) * inv2a};
     const Real b2[4] = {(xh[3] - xh[1]) * inv2a, (xh[0] - xh[2]) * inv2a, (xh[1] - xh[3]) * inv2a, (xh[2] - xh[0]) * inv2a};
+    // The rates of the step from x^{n-1} to x^n: by default in the frame and gradients of x^n (BLT); with
+    // midstep_strain in those of the mid-step x^{n-1/2} = x^n - dt/2 v^{n-1/2} (Hughes & Winget 1980: the strain
+    // increment is then second-order accurate and the element's sigma:d_eps matches the work of its nodal
+    // forces over the step to second order; the forces stay at x^n).
+    Real rb1[4], rb2[4], rvx[4], rvy[4], rvz[4], rwx[4], rwy[4], rxh[4], ryh[4];
+    for (int i = 0; i < 4; ++i) {
+      rb1[i] = b1[i], rb2[i] = b2[i], rvx[i] = vx[i], rvy[i] = vy[i], rvz[i] = vz[i], rwx[i] = wx[i], rwy[i] = wy[i];
+      rxh[i] = xh[i], ryh[i] = yh[i];
+    }
+    if (midstep_strain && dt > 0) {
+      V3 y[4];
+      for (int i = 0; i < 4; ++i) y[i] = x[nd[i]] - 0.5 * dt * v[nd[i]];
+      V3 m3 = (y[2] - y[0]).cross(y[3] - y[1]);
+      const Real mn3 = m3.norm();
+      if (mn3 > 0) {
+        m3 /= mn3;
+        V3 m1 = (y[1] - y[0]) - (y[1] - y[0]).dot(m3) * m3;
+        m1.normalize();
+        const V3 m2 = m3.cross(m1);
+        Eigen::Matrix3d rm;
+        rm.row(0) = m1;
+        rm.row(1) = m2;
+        rm.row(2) = m3;
+        const V3 yc = 0.25 * (y[0] + y[1] + y[2] + y[3]);
+        for (int i = 0; i < 4; ++i) {
+          const V3 d = rm * (y[i] - yc);
+          rxh[i] = d[0];
+          ryh[i] = d[1];
+          const V3 vl = rm * v[nd[i]];
+          const V3 wl = rm * omega[nd[i]];
+          rvx[i] = vl[0], rvy[i] = vl[1], rvz[i] = vl[2], rwx[i] = wl[0], rwy[i] = wl[1];
+        }
+        const Real am = 0.5 * ((rxh[2] - rxh[0]) * (ryh[3] - ryh[1]) + (rxh[1] - rxh[3]) * (ryh[2] - ryh[0]));
+        if (am > 0) {
+          const Real inv2am = 1 / (2 * am);
+          const Real c1[4] = {(ryh[1] - ryh[3]), (ryh[2] - ryh[0]), (ryh[3] - ryh[1]), (ryh[0] - ryh[2])};
+          const Real c2[4] = {(rxh[3] - rxh[1]), (rxh[0] - rxh[2]), (rxh[1] - rxh[3]), (rxh[2] - rxh[0])};
+          for (int i = 0; i < 4; ++i) rb1[i] = c1[i] * inv2am, rb2[i] = c2[i] * inv2am;
+        }
+      }
+    }
     // mid-surface rates: membrane, curvature, transverse shear (BLT eqs. 5-7, one-point quadrature)
     Real dxx = 0, dyy = 0, dxy = 0, kxx = 0, kyy = 0, kxy = 0, gxz = 0, gyz = 0;
     for (int i = 0; i < 4; ++i) {
-      dxx += b1[i] * vx[i];
-      dyy += b2[i] * vy[i];
-      dxy += b2[i] * vx[i] + b1[i] * vy[i];
-      kxx += b1[i] * wy[i];
-      kyy -= b2[i] * wx[i];
-      kxy += b2[i] * wy[i] - b1[i] * wx[i];
-      gxz += b1[i] * vz[i] + 0.25 * wy[i];
-      gyz += b2[i] * vz[i] - 0.25 * wx[i];
+      dxx += rb1[i] * rvx[i];
+      dyy += rb2[i] * rvy[i];
+      dxy += rb2[i] * rvx[i] + rb1[i] * rvy[i];
+      kxx += rb1[i] * rwy[i];
+      kyy -= rb2[i] * rwx[i];
+      kxy += rb2[i] * rwy[i] - rb1[i] * rwx[i];
+      gxz += rb1[i] * rvz[i] + 0.25 * rwy[i];
+      gyz += rb2[i] * rvz[i] - 0.25 * rwx[i];
     }
     const J2Material& mat = materials[material[e]];
     const Real t = thickness[e], kappa_g = 5.0 / 6.0 * mat.shear_modulus;
@@ -226,13 +267,19 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
       gam[i] = hsign[i] - hx * b1[i] - hy * b2[i];
       bb += b1[i] * b1[i] + b2[i] * b2[i];
     }
+    // the hourglass rates of the step in the same geometry as the strain rates (x^n, or x^{n-1/2})
+    Real rgam[4];
+    {
+      const Real rhx = rxh[0] - rxh[1] + rxh[2] - rxh[3], rhy = ryh[0] - ryh[1] + ryh[2] - ryh[3];
+      for (int i = 0; i < 4; ++i) rgam[i] = hsign[i] - rhx * rb1[i] - rhy * rb2[i];
+    }
     Real qd[5] = {0, 0, 0, 0, 0};
     for (int i = 0; i < 4; ++i) {
-      qd[0] += gam[i] * vx[i];
-      qd[1] += gam[i] * vy[i];
-      qd[2] += gam[i] * vz[i];
-      qd[3] += gam[i] * wx[i];
-      qd[4] += gam[i] * wy[i];
+      qd[0] += rgam[i] * rvx[i];
+      qd[1] += rgam[i] * rvy[i];
+      qd[2] += rgam[i] * rvz[i];
+      qd[3] += rgam[i] * rwx[i];
+      qd[4] += rgam[i] * rwy[i];
     }
     const Real r = hourglass_ratio[e], ym = mat.youngs_modulus;
     const Real cm = r * ym * t * a * bb / 8, cw = r * kappa_g * t * t * t * a * bb / 12,

@@ -456,7 +456,7 @@ ProbeSpec probe(const CaseNode& n, int dim) {
     s.allow_keys({"at", "nearest"});
     p.node = selector(s, dim);
     p.node.nearest = s.boolean_or("nearest", false);
-    p.quantity = n.choice("quantity", {"displacement", "velocity", "position", "reaction", "rotation"});
+    p.quantity = n.choice("quantity", {"displacement", "velocity", "position", "reaction", "rotation", "interface_force"});
   } else if (n.has("body")) {
     n.allow_keys({"name", "body", "quantity", "component"});
     p.kind = ProbeSpec::Kind::body;
@@ -588,7 +588,8 @@ CaseSpec parse(const CaseNode& root, bool embedded = false) {
   const int d = c.dimension;
 
   const auto t = root.map("time");
-  t.allow_keys({"end", "output_interval", "restart_interval", "safety_factor", "max_step", "min_step_ratio"});
+  t.allow_keys({"end", "output_interval", "restart_interval", "safety_factor", "max_step", "min_step_ratio",
+                "shell_strain_geometry"});
   c.end_time = t.real("end", Bounds::non_negative());
   c.output_interval = t.real("output_interval", Bounds::positive());
   // Stand-alone runs only: a coupled job's restarts follow the coupler's coupling.restart_interval.
@@ -596,6 +597,7 @@ CaseSpec parse(const CaseNode& root, bool embedded = false) {
   c.safety_factor = t.real_or("safety_factor", 0.9, {0.0, 1.0, true, false});
   if (t.has("max_step")) c.max_step = t.real("max_step", Bounds::positive());
   c.min_step_ratio = t.real_or("min_step_ratio", 1e-3, {0.0, 1.0, true, true});
+  if (t.has("shell_strain_geometry")) c.shell_midstep_strain = t.choice("shell_strain_geometry", {"current", "midstep"}) == "midstep";
 
   if (root.has("output")) {
     const auto o = root.map("output");

@@ -27,6 +27,7 @@ HistoryLayout<D>::HistoryLayout(const Solver<D>& solver, const std::vector<Probe
                                              {"external_work", J},
                                              {"interface_work", J},
                                              {"damping_work", J},
+                                             {"element_work", J},
                                              {"energy_balance_error", "-"}})
     columns_.push_back(c);
   for (const auto& b : solver.model().bodies) {
@@ -54,7 +55,7 @@ std::vector<double> HistoryLayout<D>::row(const Solver<D>& solver, double dt, co
   r.reserve(columns_.size());
   if (coupled_) r.push_back(phase);
   for (double v : {static_cast<double>(solver.steps()), dt, e.kinetic, e.internal, e.elastic(), e.plastic, e.hourglass,
-                   e.eroded, e.external_work, e.interface_work, e.damping_work, e.balance_error()})
+                   e.eroded, e.external_work, e.interface_work, e.damping_work, e.element_work, e.balance_error()})
     r.push_back(v);
   const auto& bodies = solver.model().bodies;
   for (std::size_t i = 0; i < bodies.size(); ++i) {

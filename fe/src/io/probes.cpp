@@ -95,6 +95,8 @@ double Probe<D>::sample(const Solver<D>& solver) const {
     if (q == "position") return component(m.x[n], spec_.component);
     if (q == "velocity") return component(m.v[n], spec_.component);
     if (q == "reaction") return component(m.reaction[n], spec_.component);
+    // the coupling partner's force on the node (the fluid's contact force held over the window)
+    if (q == "interface_force") return component(m.f_interface[n], spec_.component);
     return deg * m.rot[n][0];  // rotation (2D beams)
   }
   const auto& b = m.bodies[body_];

@@ -74,3 +74,26 @@ TEST(StructureCrossing, SlowPlateWithAFittingLayerIsNotCrossed) {
   for (double f : h.column("contact_force_y")) peak = std::max(peak, std::abs(f));
   EXPECT_GT(peak, 50.0) << "the plate never met the water";
 }
+
+// Issue 12, element erosion: a soft, brittle shell panel driven by its edges into water erodes; the eroded
+// shells' facets leave the SPH's interface (the FE sends the facet mask each window), the water flows
+// through the opening and the run counts it as particles through openings, not as a failure.
+TEST(StructureCrossing, TornPanelLetsTheWaterThroughAndCountsIt) {
+  const std::string dir = test_dir("crossing_tear");
+  const JobResult r = launch(kCases + "tearing_panel_3d.yaml", dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto fe = read_json(dir + "/out/fe/summary.json");
+  const auto eroded = fe["shells"]["eroded"].get<double>();
+  EXPECT_GT(eroded, 0) << "the panel did not tear";
+  const auto sph = read_json(dir + "/out/sph/summary.json");
+  const auto& sc = sph["structure_crossing"];
+  // every eroded shell's facet is out of the interface (one facet per shell of the contact part)
+  EXPECT_EQ(sc["failed_facets"].get<double>(), eroded);
+  EXPECT_GT(sc["particles_through_openings"].get<double>(), 0) << "no water went through the tear";
+  const auto h = wavestrike::common::CsvTable::read(dir + "/out/sph/history.csv");
+  const auto c = h.column("particles_through_openings");
+  ASSERT_FALSE(c.empty());
+  for (std::size_t k = 1; k < c.size(); ++k) EXPECT_GE(c[k], c[k - 1]);
+  EXPECT_EQ(c.back(), sc["particles_through_openings"].get<double>());
+  EXPECT_NE(r.output.find("failed (eroded): out of the interface"), std::string::npos) << r.output;
+}

@@ -87,6 +87,7 @@ TEST(Protocol, StateAndForcesRoundTrip) {
   s.positions = {1.5, -2.5};
   s.velocities = {0.25, 0.125};
   s.dt_fe = 1.5e-5;
+  s.facet_active = {1, 0, 1};
   s.compute_s = 3.0;
   s.wait_s = 4.0;
   const StructureState ds = decode_structure_state(encode(s));
@@ -96,6 +97,7 @@ TEST(Protocol, StateAndForcesRoundTrip) {
   EXPECT_EQ(ds.positions, s.positions);
   EXPECT_EQ(ds.velocities, s.velocities);
   EXPECT_EQ(ds.dt_fe, 1.5e-5);
+  EXPECT_EQ(ds.facet_active, s.facet_active);
   EXPECT_EQ(ds.compute_s, 3.0);
   EXPECT_EQ(ds.wait_s, 4.0);
 
@@ -106,12 +108,17 @@ TEST(Protocol, StateAndForcesRoundTrip) {
   i.constraints_active = true;
   i.positions = {1, 2, 3};
   i.velocities = {4, 5, 6};
+  i.facet_active = {0, 1};
   const InterfaceState di = decode_interface_state(encode(i));
   EXPECT_EQ(di.window, 5);
   EXPECT_EQ(di.t_ticks, 42);
   EXPECT_TRUE(di.constraints_active);
   EXPECT_EQ(di.positions, i.positions);
   EXPECT_EQ(di.velocities, i.velocities);
+  EXPECT_EQ(di.facet_active, i.facet_active);
+  // an empty mask (every facet stands) round-trips empty
+  i.facet_active.clear();
+  EXPECT_TRUE(decode_interface_state(encode(i)).facet_active.empty());
 
   FluidForces f;
   f.window = 6;

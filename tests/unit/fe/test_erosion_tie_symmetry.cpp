@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "case_error.hpp"
 #include "wavestrike/fe/case_spec.hpp"
@@ -52,6 +53,29 @@ TEST(Erosion, StripErodesAtTheFailureStrainOfUniaxialTension) {
   EXPECT_LT(en.balance_error(), 0.01);
   // the intact elements unloaded: their plastic work stays, their elastic energy is a fraction of the eroded
   EXPECT_LT(en.elastic(), 0.2 * en.eroded);
+}
+
+// The facet mask the FE sends the SPH each window (issue 12: an eroded shell leaves the interface): empty
+// while every shell stands, then one entry per interface facet (here the strip's ten quads, contact: true),
+// 0 exactly for the eroded shells' facets.
+TEST(Erosion, ErodedShellsLeaveTheInterfaceFacetMask) {
+  std::string text = strip(0.01);
+  const std::string from = "thickness: 0.002,", to = "thickness: 0.002, contact: true,";
+  text.replace(text.find(from), from.size(), to);
+  Solver<3> s(load_case_string(text, "erosion_strip.yaml"));
+  ASSERT_EQ(s.interface_facets().size(), 40u);
+  std::vector<std::uint8_t> mask;
+  s.facet_mask(mask);
+  EXPECT_TRUE(mask.empty());
+  while (s.eroded_shells() == 0) s.step_ticks(s.stable_step_ticks());
+  s.facet_mask(mask);
+  ASSERT_EQ(mask.size(), 10u);
+  std::size_t failed = 0;
+  for (std::size_t f = 0; f < mask.size(); ++f) {
+    EXPECT_EQ(mask[f] == 0, s.model().shells.eroded[f] != 0) << "facet " << f;
+    failed += mask[f] == 0;
+  }
+  EXPECT_EQ(failed, s.eroded_shells());
 }
 
 TEST(Erosion, ErodedStateSurvivesARestart) {
@@ -174,4 +198,29 @@ TEST(Symmetry, HalfPlateWithItsSymmetryPlaneMatchesTheFullPlate) {
   ASSERT_GT(scale, 1e-4);
   EXPECT_LT(worst, 1e-9 * std::max(1.0, scale * 1e3));
   EXPECT_NEAR(2 * half.energies().plastic, full.energies().plastic, 1e-9 * full.energies().plastic);
+}
+
+// A node two contact parts share (the keel of a wedge made of two beams) is one interface node with both
+// parts' tributary lengths: the coupling protocol refuses a node id twice.
+TEST(Interface, NodeSharedByTwoContactPartsJoinsOnce) {
+  const std::string text =
+      "case: two_panels\ndimension: 2\ntime: {end: 1.0e-3, output_interval: 1.0e-3}\n"
+      "materials:\n  al: {type: elastic, density: 2700.0, youngs_modulus: 6.75e10, poisson_ratio: 0.34}\n"
+      "parts:\n"
+      "  - {name: left, type: beam, material: al, thickness: 0.04, contact: true,\n"
+      "     line: {from: [-0.6, 0.1], to: [0.0, 0.0], elements: 4}}\n"
+      "  - {name: right, type: beam, material: al, thickness: 0.04, contact: true,\n"
+      "     line: {from: [0.0, 0.0], to: [0.6, 0.1], elements: 4}}\n";
+  Solver<2> s(load_case_string(text, "two_panels.yaml"));
+  const auto& ids = s.interface_nodes();
+  ASSERT_EQ(ids.size(), 9u);  // 5 + 5 nodes, the keel once
+  const double element = std::hypot(0.6, 0.1) / 4;
+  double total = 0;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    total += s.interface_area()[k];
+    const auto& x = s.model().x[ids[k]];
+    if (std::abs(x[0]) < 1e-12 && std::abs(x[1]) < 1e-12) EXPECT_NEAR(s.interface_area()[k], element, 1e-12);
+  }
+  EXPECT_NEAR(total, 8 * element, 1e-12);
+  EXPECT_EQ(s.interface_facets().size(), 16u);  // 8 segments
 }

@@ -185,3 +185,40 @@ TEST(CrossingMonitor, RejectsBadFacets) {
   m.begin_window(p, nodes);
   EXPECT_THROW(m.end_window(p, nodes), std::invalid_argument);
 }
+
+// Issue 12, eroded shells: a facet whose element failed is out of the structure. Two quads side by side
+// in z = 0 ([0, 1] and [1, 2] in x); one particle crosses each. With the second quad failed, the one
+// through it went through an opening (counted apart, not as a crossing of the structure); a path that
+// crosses a standing and a failed facet in one window still crosses the structure.
+TEST(CrossingMonitor, FailedFacetsAreOpenings) {
+  const std::vector<Vec<3>> nodes{v3(0, 0, 0), v3(1, 0, 0), v3(2, 0, 0), v3(0, 1, 0), v3(1, 1, 0), v3(2, 1, 0)};
+  CrossingMonitor<3> m({0, 1, 4, 3, 1, 2, 5, 4});
+  auto cross_both = [&](CrossingMonitor<3>& mon) {
+    auto p = particles<3>({v3(0.5, 0.5, 0.05), v3(1.5, 0.5, 0.05)}, {ParticleKind::fluid, ParticleKind::fluid});
+    mon.begin_window(p, nodes);
+    p.x[0][2] = -0.05;
+    p.x[1][2] = -0.05;
+    return mon.end_window(p, nodes);
+  };
+  EXPECT_EQ(cross_both(m), 2u);  // both standing
+  EXPECT_EQ(m.through_openings(), 0);
+  m.set_active({1, 0});
+  EXPECT_EQ(cross_both(m), 1u);  // through the standing quad only
+  EXPECT_EQ(m.last()->facet, 0);
+  EXPECT_EQ(m.total(), 3);
+  EXPECT_EQ(m.through_openings(), 1);
+  m.set_active({0, 0});  // the whole panel gone: nothing crosses the structure, both pass the opening
+  EXPECT_EQ(cross_both(m), 0u);
+  EXPECT_EQ(m.through_openings(), 3);
+  m.set_active({});  // empty: every facet stands again
+  EXPECT_EQ(cross_both(m), 2u);
+  EXPECT_EQ(m.through_openings(), 3);
+  // a path through the shared edge region crosses both quads' planes: a standing one wins
+  m.set_active({1, 0});
+  auto p = particles<3>({v3(1.0, 0.5, 0.05)}, {ParticleKind::fluid});
+  m.begin_window(p, nodes);
+  p.x[0][2] = -0.05;
+  EXPECT_EQ(m.end_window(p, nodes), 1u);
+  EXPECT_EQ(m.through_openings(), 3);
+  EXPECT_THROW(m.set_active({1, 0, 1}), std::invalid_argument);
+}

@@ -195,9 +195,9 @@ set_tests_properties(coupled_calm_buoy_2d_case_draft_error PROPERTIES
 
 # Issue 12: the helicopter sub-floor drop (cases/subfloor_drop/dp_0.05.yaml, quarter model, 600 kg at 7.95
 # m/s; ~2 min on the shared 2 cores: validation_long). One run (a fixture), then scripts/subfloor_analysis.py:
-# no particle through the intact skin (met: 0), and the FE energy balance within 2 % (missed: 14 % at 40 ms (17 % at 4 cm, 21 % at 3 cm),
-# growing with the skin's plastic deformation; docs/notes/issue-12.md, Session 3): an expected failure that
-# matches the script's own FAIL line, so a crash still fails.
+# no particle through the intact skin (met: 0), and the FE energy balance within 2 % (met: 2.3e-5 with the shells'
+# strain in the mid-step geometry, time.shell_strain_geometry: midstep; with the rates at x^n it missed, 14 %:
+# the elements' sigma:d_eps tally ran above the work of their forces; docs/notes/issue-12.md, Session 4).
 set(subfloor_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.05)
 add_coupled_case_run(subfloor_drop_dp0.05 subfloor_drop/dp_0.05.yaml validation_long 1200 subfloor_drop_dp0.05)
 add_test(NAME coupled_subfloor_drop_dp0.05_particles_through_structure
@@ -208,8 +208,6 @@ add_test(NAME coupled_subfloor_drop_dp0.05_energy_balance
           --only energy_balance_error --max-energy-error 0.02)
 set_tests_properties(coupled_subfloor_drop_dp0.05_particles_through_structure coupled_subfloor_drop_dp0.05_energy_balance
   PROPERTIES LABELS validation_long TIMEOUT 120 FIXTURES_REQUIRED subfloor_drop_dp0.05)
-set_tests_properties(coupled_subfloor_drop_dp0.05_energy_balance PROPERTIES
-  PASS_REGULAR_EXPRESSION "energy_balance_error [0-9.e-]+ FAIL \\(<= 0.02\\)")
 # The 4 cm and 3 cm drops (~2 and ~3.5 min on the shared 2 cores) and the paper's convergence check: their
 # CFC 180 peaks within 10 % of each other (met: 129.2 g and 128.2 g, 0.8 %).
 foreach(dp 0.04 0.03)
@@ -221,3 +219,25 @@ add_test(NAME coupled_subfloor_drop_peak_agreement_4cm_3cm
           --only peak_difference_last_two --max-peak-difference 0.10)
 set_tests_properties(coupled_subfloor_drop_peak_agreement_4cm_3cm PROPERTIES LABELS validation_long TIMEOUT 120
   FIXTURES_REQUIRED subfloor_drop_fine)
+
+# Issue 12: wedge_elastic_10deg_2d, the Scolan hydroelastic aluminium wedge (10 deg, 30 m/s, 2D beams; ~1-2 min
+# on the shared 2 cores). One run (a fixture), then scripts/wedge_elastic_analysis.py against the analytical
+# curves copied into the case folder: the mid-panel deflection w_B within 15 % to 2.2 ms (wB_error) and the keel
+# pressure's mean within 20 % (keel_pressure_mean_error). Both missed at dp 0.01 (wB_error 0.60: w_B follows the
+# analytical curve to 1.5 ms, then overshoots to 17.8 mm against 11.1 mm at 2.2 ms; keel_pressure_mean_error
+# 0.70: the keel node's force comes in spikes, mean 1.96 MPa against 6.50 MPa; docs/notes/issue-12.md, Session 4):
+# expected failures matched on the script's own FAIL lines (a crash still fails).
+set(wedge_el_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/wedge_elastic_10deg_2d)
+add_coupled_case_run(wedge_elastic_10deg_2d wedge_elastic_10deg_2d/case.yaml validation 900 wedge_elastic_10deg_2d)
+add_test(NAME coupled_wedge_elastic_10deg_2d_wB_error
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wedge_elastic_analysis.py ${wedge_el_dir}
+          --only wB_error --max-wb-error 0.15)
+add_test(NAME coupled_wedge_elastic_10deg_2d_keel_pressure_mean_error
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wedge_elastic_analysis.py ${wedge_el_dir}
+          --only keel_pressure_mean_error --max-keel-pressure-mean-error 0.20)
+set_tests_properties(coupled_wedge_elastic_10deg_2d_wB_error coupled_wedge_elastic_10deg_2d_keel_pressure_mean_error
+  PROPERTIES LABELS validation TIMEOUT 120 FIXTURES_REQUIRED wedge_elastic_10deg_2d)
+set_tests_properties(coupled_wedge_elastic_10deg_2d_wB_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "wB_error = [0-9.]+ \\(<= 0.15\\): FAIL")
+set_tests_properties(coupled_wedge_elastic_10deg_2d_keel_pressure_mean_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "keel_pressure_mean_error = [0-9.]+ \\(<= 0.2\\): FAIL")

@@ -222,6 +222,9 @@ struct CaseSpec {
   std::optional<double> restart_interval;
   std::optional<double> max_step;  ///< upper bound on the step [s]
   double min_step_ratio = 1e-3;    ///< fail when dt < ratio * initial dt
+  /// time.shell_strain_geometry: "current" (the shells' step rates in the geometry at x^n, Belytschko-Lin-Tsay)
+  /// or "midstep" (at x^{n-1/2}; ShellSet::midstep_strain).
+  bool shell_midstep_strain = false;
   bool write_fields = true;
   double field_interval = 0;  ///< field frames every this many seconds (0: every output)
   Point3 gravity{};

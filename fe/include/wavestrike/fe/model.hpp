@@ -85,6 +85,8 @@ struct Model {
   /// contact parts and the closed outline of a rigid polygon or circle --, quads (4) in 3D -- the shell
   /// elements of contact parts. 3D rigid bodies give none yet (their nodes only).
   std::vector<int> interface_facets;
+  /// Per facet: the shell element under it (its erosion takes the facet out of the interface), or -1.
+  std::vector<int> interface_facet_shell;
 
   // node -> element adjacency in fixed order, for the deterministic gather: entry = e * 16 + end * 4 + kind
   // (kind 0 truss, 1 beam, 2 shell)

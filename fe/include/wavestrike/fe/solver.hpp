@@ -43,6 +43,11 @@ struct Energies {
   Real external_work = 0;   ///< gravity, loads, prescribed motion and interface forces
   Real interface_work = 0;  ///< the part of external_work done by the interface (coupling) forces
   Real damping_work = 0;    ///< dissipated by relaxation damping and discrete dampers
+  /// The work of the elements' nodal forces and moments on the nodes since the baseline, sum of
+  /// f_int^n . (x^{n+1} - x^{n-1}) / 2 (the central difference's own pairing): what the elements' energies
+  /// (internal + hourglass + eroded, less their baseline) must equal if each element's energy is the work of
+  /// its forces. A check of the elements' bookkeeping, not a term of the balance.
+  Real element_work = 0;
   Real initial = 0;         ///< kinetic + internal at the baseline (start of the transient)
   Real elastic() const { return internal - plastic; }
   Real balance_error() const;  ///< |imbalance| / max(KE, IE, |W_ext|, initial); 0 if all are ~0
@@ -80,6 +85,17 @@ class Solver {
   const std::vector<Real>& interface_area() const { return model_.interface_area; }
   /// The interface's facets (Model::interface_facets), as model node ids.
   const std::vector<int>& interface_facets() const { return model_.interface_facets; }
+  /// Per interface facet: 1 while the element under it stands, 0 once it has eroded; empty while no shell
+  /// has eroded (every facet stands).
+  void facet_mask(std::vector<std::uint8_t>& active) const {
+    active.clear();
+    if (eroded_count_ == 0) return;
+    active.resize(model_.interface_facet_shell.size());
+    for (std::size_t f = 0; f < active.size(); ++f) {
+      const int e = model_.interface_facet_shell[f];
+      active[f] = e >= 0 && model_.shells.eroded[static_cast<std::size_t>(e)] ? 0 : 1;
+    }
+  }
   /// Current positions x^n of the interface nodes, D per node.
   void positions(std::vector<Real>& out) const;
   /// Velocities of the interface nodes, D per node: the central-difference velocity v^{n-1/2} of the last

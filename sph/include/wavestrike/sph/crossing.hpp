@@ -69,7 +69,14 @@ class CrossingMonitor {
   /// window; last() holds its crossing of the lowest particle id.
   std::size_t end_window(const ParticleSet<D>& p, const std::vector<Vec<D>>& nodes_now);
 
+  /// Which facets stand (InterfaceState::facet_active: one entry per facet, 0 where its element has failed;
+  /// empty: all). A fluid particle whose path crosses only failed facets went through an opening of the
+  /// structure (a torn skin): it is counted in through_openings(), not in total(). Applies to the windows
+  /// checked after the call (end_window).
+  void set_active(const std::vector<std::uint8_t>& active);
   std::int64_t total() const { return total_; }
+  /// Fluid particles that passed through failed (eroded) facets only, over the run.
+  std::int64_t through_openings() const { return through_openings_; }
   /// The run's first crossing (its window's lowest particle id), and that of the last window (if any).
   const std::optional<StructureCrossing<D>>& first() const { return first_; }
   const std::optional<StructureCrossing<D>>& last() const { return last_; }
@@ -81,6 +88,7 @@ class CrossingMonitor {
   std::int64_t cell_key(const Vec<D>& x) const;
 
   std::vector<std::int32_t> facets_;
+  std::vector<std::uint8_t> active_;  ///< empty: every facet stands
   std::vector<Vec<D>> x_start_;      ///< fluid particle positions at the window's start, by id
   std::vector<std::uint8_t> fluid_;  ///< 1 where x_start_ holds a fluid particle
   std::vector<Vec<D>> nodes_start_;
@@ -88,7 +96,7 @@ class CrossingMonitor {
   Vec<D> origin_ = Vec<D>::Zero();
   Real cell_ = 1;
   bool open_ = false;
-  std::int64_t total_ = 0;
+  std::int64_t total_ = 0, through_openings_ = 0;
   std::optional<StructureCrossing<D>> first_, last_;
 };
 

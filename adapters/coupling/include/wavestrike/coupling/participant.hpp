@@ -107,9 +107,11 @@ class Participant {
   /// Sends the interface node positions (m) and velocities (m/s) at the start of the next window and
   /// the FE stable step dt_fe (s); waits for the coupler's window and the contact forces. nullopt
   /// when the coupler ended the run (the state just sent was the final one). Only rank 0's arguments
-  /// are used; every FE rank gets the window and the forces.
+  /// are used; every FE rank gets the window and the forces. facet_active (optional, issue 12): empty, or
+  /// one entry per facet of set_interface_facets(), 0 where the facet's element has failed (eroded): the
+  /// SPH takes such a facet out of the interface (InterfaceState::facet_active).
   std::optional<Window> exchange_structure(std::span<const double> positions, std::span<const double> velocities,
-                                           double dt_fe);
+                                           double dt_fe, std::span<const std::uint8_t> facet_active = {});
   /// The contact forces of the last window (node_count*dim, N), to hold over its sub-steps.
   const std::vector<double>& forces() const;
 

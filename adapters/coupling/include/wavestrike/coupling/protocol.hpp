@@ -19,7 +19,7 @@
 namespace wavestrike::coupling {
 
 inline constexpr std::uint32_t kProtocolMagic = 0x50435357;  // "WSCP" little-endian
-inline constexpr std::uint16_t kProtocolVersion = 4;  // 2: Welcome carries the transient start; 3: areas, not volumes; 4: interface facets
+inline constexpr std::uint16_t kProtocolVersion = 5;  // 2: Welcome carries the transient start; 3: areas, not volumes; 4: interface facets; 5: per-window facet mask
 
 /// A malformed, unexpected or out-of-step message. what() says who sent what, and in which window.
 class ProtocolError : public std::runtime_error {
@@ -84,6 +84,9 @@ struct StructureState {
   std::int64_t t_ticks = 0;
   std::vector<double> positions, velocities;
   double dt_fe = 0.0;  ///< stable FE step at t, s
+  /// Optional: 1 per facet (CouplingSetup::facets order) that still stands at t, 0 for one whose element
+  /// has failed (eroded); empty: every facet stands (InterfaceState::facet_active).
+  std::vector<std::uint8_t> facet_active;
   double compute_s = 0.0, wait_s = 0.0;
 };
 

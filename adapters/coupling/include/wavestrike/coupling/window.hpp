@@ -59,6 +59,10 @@ struct InterfaceState {
   bool constraints_active = false;
   std::vector<double> positions;   ///< node_count * dim, node-major (x0 y0 [z0] x1 ...), m
   std::vector<double> velocities;  ///< node_count * dim, m/s
+  /// Empty: every facet stands. Else one entry per facet (CouplingSetup::facets order): 0 where the element
+  /// under it has failed (eroded), so the SPH takes it out of the interface (its nodes' contact volume and
+  /// the crossing test); the structure's solver keeps the nodes.
+  std::vector<std::uint8_t> facet_active;
   double t() const;
 };
 

@@ -18,7 +18,7 @@
 //   b->start()
 //   [b->set_relaxation(true)]                 the coupler runs a relaxation first
 //   loop:
-//     b->interface_state(x, v); dt = b->stable_time_step()       -> coupler (state at t)
+//     b->interface_state(x, v); b->facet_mask(m); dt = b->stable_time_step()   -> coupler (state at t)
 //     window w, forces f                                           <- coupler
 //     [b->set_relaxation(false)]              w is the transient's first window
 //     b->advance(w, f)                        n_sub sub-steps ending at w.sub_step_end_ticks(k), f held
@@ -114,6 +114,12 @@ class Backend {
   virtual double stable_time_step() = 0;
   /// Positions (m) and velocities (m/s) of the interface nodes now.
   virtual void interface_state(std::vector<double>& positions, std::vector<double>& velocities) = 0;
+  /// Optional (issue 12, element erosion): which facets of InterfaceNodes::facets still stand now, 1 per
+  /// facet, 0 where the element under it has failed; called after each interface_state(). Leaving `active`
+  /// empty (the default) says every facet stands. The SPH takes a failed facet out of the interface: its
+  /// nodes' contact volume loses that facet's share and a particle through it is counted as through an
+  /// opening, not through the structure.
+  virtual void facet_mask(std::vector<std::uint8_t>& active) { active.clear(); }
   /// Advances over the window: w.n_sub sub-steps, sub-step k ending at w.sub_step_end_ticks(k + 1)
   /// (SimClock ticks on the phase clock), the interface forces `forces` (N, node-major) held constant.
   virtual void advance(const Window& w, std::span<const double> forces) = 0;

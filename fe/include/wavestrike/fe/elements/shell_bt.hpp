@@ -22,6 +22,9 @@ struct ShellSet {
   static constexpr int kStress = 5;  ///< xx, yy, xy, xz, yz (co-rotational frame)
 
   std::vector<J2Material> materials;
+  /// The step's strain and hourglass rates in the mid-step geometry x^n - dt/2 v^{n-1/2} instead of x^n
+  /// (time.shell_strain_geometry: midstep; compute()).
+  bool midstep_strain = false;
   // definition
   std::vector<std::array<int, 4>> nodes;
   std::vector<int> material, points, part;
