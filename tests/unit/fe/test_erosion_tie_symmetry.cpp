@@ -219,7 +219,9 @@ TEST(Interface, NodeSharedByTwoContactPartsJoinsOnce) {
   for (std::size_t k = 0; k < ids.size(); ++k) {
     total += s.interface_area()[k];
     const auto& x = s.model().x[ids[k]];
-    if (std::abs(x[0]) < 1e-12 && std::abs(x[1]) < 1e-12) EXPECT_NEAR(s.interface_area()[k], element, 1e-12);
+    if (std::abs(x[0]) < 1e-12 && std::abs(x[1]) < 1e-12) {
+      EXPECT_NEAR(s.interface_area()[k], element, 1e-12);
+    }
   }
   EXPECT_NEAR(total, 8 * element, 1e-12);
   EXPECT_EQ(s.interface_facets().size(), 16u);  // 8 segments

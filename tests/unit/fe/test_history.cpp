@@ -44,13 +44,14 @@ parts:
   Solver<3> s(spec);
   const HistoryLayout<3> layout(s, {}, false);
   const auto& cols = layout.columns();
-  ASSERT_GE(cols.size(), 25u);
+  ASSERT_GE(cols.size(), 26u);
   EXPECT_EQ(cols[7].name, "hourglass");
   EXPECT_EQ(cols[8].name, "eroded");  // issue 12: the eroded shells' energy, after hourglass
-  EXPECT_EQ(cols[13].name, "box.x");
-  EXPECT_EQ(cols[13].unit, "m");
-  EXPECT_EQ(cols[21].name, "box.rz");
-  EXPECT_EQ(cols[21].unit, "deg");
+  EXPECT_EQ(cols[12].name, "element_work");  // issue 12: the work of the elements' forces, after damping_work
+  EXPECT_EQ(cols[14].name, "box.x");
+  EXPECT_EQ(cols[14].unit, "m");
+  EXPECT_EQ(cols[22].name, "box.rz");
+  EXPECT_EQ(cols[22].unit, "deg");
   advance(s, 0.5);
   const auto row = layout.row(s, 1e-3, {});
   ASSERT_EQ(row.size(), cols.size());
