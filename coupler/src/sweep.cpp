@@ -354,7 +354,10 @@ std::string failure_reason(const std::string& run_dir, int exit_code, const std:
   }
   // The log: the most specific line wins (a coupled job's reason, a rejected key, an error line).
   static const std::regex level(R"(^\[[^\]]+\] (error|critical|warning): )");
-  std::string coupling, key_error, mpirun, error_line;
+  // A failing participant prints its reason, and the coupler prints the same reason relayed ("coupler rank 0,
+  // window 5: fe rank 0 stopped the job in window 5: ..."); which line mpirun writes first is a race, so the
+  // participant's own line wins over a relayed one.
+  std::string coupling, coupling_relayed, key_error, mpirun, error_line;
   std::istringstream in(log_text);
   std::string line;
   while (std::getline(in, line)) {
@@ -364,8 +367,11 @@ std::string failure_reason(const std::string& run_dir, int exit_code, const std:
     std::smatch m;
     const bool is_error = std::regex_search(line, m, level) && m[1] != "warning";
     const std::string text = is_error ? m.suffix().str() : line;
-    if (auto p = text.find("wavestrike-coupling: "); p != std::string::npos && coupling.empty())
-      coupling = text.substr(p + 21);
+    if (auto p = text.find("wavestrike-coupling: "); p != std::string::npos) {
+      const std::string reason = text.substr(p + 21);
+      std::string& slot = reason.find(" stopped the job") != std::string::npos ? coupling_relayed : coupling;
+      if (slot.empty()) slot = reason;
+    }
     else if (text.find(": key '") != std::string::npos && key_error.empty())
       key_error = text;
     else if (auto q = text.find("mpirun noticed that "); q != std::string::npos && mpirun.empty())
@@ -374,6 +380,7 @@ std::string failure_reason(const std::string& run_dir, int exit_code, const std:
       error_line = text;
   }
   if (!coupling.empty()) return coupling;
+  if (!coupling_relayed.empty()) return coupling_relayed;
   if (!key_error.empty()) return key_error;
   if (!mpirun.empty()) return mpirun;
   if (!error_line.empty()) return error_line;

@@ -155,6 +155,15 @@ TEST(Sweep, FailureReasonPrefersTheSummaryThenTheMostSpecificLogLine) {
   EXPECT_EQ(failure_reason(dir.string(), 3,
                            "[wavestrike-sph] error: x\nwavestrike-coupling: fe rank 0, window 5: sub-step too long\n"),
             "fe rank 0, window 5: sub-step too long");
+  // The coupler's relay of a participant's abort and the participant's own line reach the log in either
+  // order (two processes, one mpirun): the participant's own reason wins either way.
+  const std::string relayed =
+      "wavestrike-coupling: coupler rank 0, window 5: fe rank 0 stopped the job in window 5: fault injected\n";
+  const std::string own = "wavestrike-coupling: fe rank 0, window 5: fault injected\n";
+  EXPECT_EQ(failure_reason(dir.string(), 3, relayed + own), "fe rank 0, window 5: fault injected");
+  EXPECT_EQ(failure_reason(dir.string(), 3, own + relayed), "fe rank 0, window 5: fault injected");
+  EXPECT_EQ(failure_reason(dir.string(), 3, relayed),
+            "coupler rank 0, window 5: fe rank 0 stopped the job in window 5: fault injected");
   EXPECT_EQ(failure_reason(dir.string(), 137, "nothing useful\n"), "exit code 137");
   EXPECT_EQ(failure_reason(dir.string(), 137,
                            "mpirun noticed that process rank 2 with PID 0 on node vm exited on signal 9 (Killed). "
