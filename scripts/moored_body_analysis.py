@@ -34,7 +34,7 @@ import sys
 
 import numpy as np
 import yaml
-from scipy.optimize import brentq, fsolve
+from scipy.optimize import fsolve
 
 from figure_checks import check_requirements
 
@@ -83,24 +83,98 @@ def first_harmonic(t, y, omega):
     return math.hypot(c[1], c[2])
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_common_arguments(ap):
+    """The arguments both moored-body analyses take (this script's 2D body, moored_body_analysis_3d.py's buoy)."""
     ap.add_argument("case")
     ap.add_argument("run")
     ap.add_argument("--window", nargs=2, type=float, default=None, metavar=("T0", "T1"))
     ap.add_argument("--level-gauge", default=None, help="wave gauge of the water level (draft_error)")
-    ap.add_argument("--wave-gauges", default=None, help="gauges whose mean first harmonic is the wave (heave RAO)")
     ap.add_argument("--require", action="append", default=[], metavar="FIGURE:LIMIT")
     ap.add_argument("--json", default=None)
     ap.add_argument("--no-plot", action="store_true")
-    args = ap.parse_args()
 
+
+def load_run(args):
+    """The case and the FE history of the run; exit 2 on unreadable input."""
     try:
-        case = yaml.safe_load(open(args.case))
-        fe = read_history(os.path.join(args.run, "fe", "history.csv"))
+        return yaml.safe_load(open(args.case)), read_history(os.path.join(args.run, "fe", "history.csv"))
     except (OSError, yaml.YAMLError) as e:
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
+
+
+class TransientWindow:
+    """The transient rows of the FE history and the averaging window in them (default its first second)."""
+    def __init__(self, fe, args):
+        self.fe, self.run = fe, args.run
+        self.transient = fe["phase"] == 1
+        self.t = fe["t"][self.transient]
+        self.t0, self.t1 = args.window if args.window else (0.0, min(1.0, self.t.max()))
+        self.sel = (self.t >= self.t0 - 1e-12) & (self.t <= self.t1 + 1e-12)
+        if self.sel.sum() < 1:
+            sys.exit(f"{args.run}: no transient rows in [{self.t0}, {self.t1}] s")
+
+    def mean(self, col):
+        if col not in self.fe:
+            sys.exit(f"{self.run}: fe/history.csv has no column {col}")
+        return float(np.mean(self.fe[col][self.transient][self.sel]))
+
+
+def cable_catenary(part, materials, g, seabed, span, height, t_fe):
+    """One line's row: the elastic catenary of the cable part for its fairlead `span` and `height` from the
+    anchor, against the FE's fairlead tension t_fe."""
+    mat = materials[part["material"]]
+    a = float(part["area"])
+    w = float(mat["density"]) * a * g
+    ea = float(mat["youngs_modulus"]) * a
+    ln = part["line"]
+    length = float(ln.get("length", np.linalg.norm(np.array(ln["to"], float) - np.array(ln["from"], float))))
+    h, v, regime = catenary_fairlead(span, height, length, w, ea, seabed is not None)
+    t_cat = math.hypot(h, v)
+    return {"line": part["name"], "span_m": span, "height_m": height, "regime": regime, "H_cat_N": h,
+            "V_cat_N": v, "T_cat_N": t_cat, "T_fe_N": t_fe, "error": t_fe / t_cat - 1}
+
+
+def print_catenary_row(r, fairlead_text):
+    print(f"{r['line']}: fairlead {fairlead_text} (span {r['span_m']:.5f}, height {r['height_m']:.5f}); catenary "
+          f"({r['regime']}) H = {r['H_cat_N']:.6g}, V = {r['V_cat_N']:.6g}, T = {r['T_cat_N']:.6g} N; FE T = "
+          f"{r['T_fe_N']:.6g} N: {100 * r['error']:+.3f} %")
+
+
+def sph_transient(run):
+    """The SPH history, the transient rows' mask and their times."""
+    sph = read_history(os.path.join(run, "sph", "history.csv"))
+    st_ph = sph["phase"] == 1 if "phase" in sph else np.ones_like(sph["t"], bool)
+    return sph, st_ph, sph["t"][st_ph]
+
+
+def add_particles_through_structure(run, figures):
+    try:
+        s = json.load(open(os.path.join(run, "summary.json")))
+        m = (s.get("metrics", {}).get("sph") or {}).get("particles_through_structure")
+        if m is not None:
+            figures["particles_through_structure"] = float(m["value"])
+            print(f"particles_through_structure = {m['value']}")
+    except FileNotFoundError:
+        pass
+
+
+def report(figures, args, out, content):
+    """Prints the figures, checks the --require limits, writes the JSON; True if a check failed."""
+    for k, val in figures.items():
+        print(f"{k} = {val:+.5f}")
+    failed = check_requirements(figures, args.require, digits=5)
+    with open(args.json or out, "w") as f:
+        json.dump(content, f, indent=1)
+    return failed
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_common_arguments(ap)
+    ap.add_argument("--wave-gauges", default=None, help="gauges whose mean first harmonic is the wave (heave RAO)")
+    args = ap.parse_args()
+    case, fe = load_run(args)
     st = case["structure"]
     g = abs(float(case.get("gravity", case.get("fluid", {}).get("gravity", [0, -9.81]))[1]))
     rho = float(case["fluid"]["density"])
@@ -122,15 +196,8 @@ def main():
     seabed = st.get("seabed")
     name = body["name"]
 
-    transient = fe["phase"] == 1
-    t = fe["t"][transient]
-    t0, t1 = args.window if args.window else (0.0, min(1.0, t.max()))
-    sel = (t >= t0 - 1e-12) & (t <= t1 + 1e-12)
-    if sel.sum() < 1:
-        sys.exit(f"{args.run}: no transient rows in [{t0}, {t1}] s")
-
-    def mean(col):
-        return float(np.mean(fe[col][transient][sel]))
+    win = TransientWindow(fe, args)
+    transient, t, t0, t1, sel, mean = win.transient, win.t, win.t0, win.t1, win.sel, win.mean
     x_cg = np.array([mean(f"{name}.x"), mean(f"{name}.y")])
     theta = math.radians(mean(f"{name}.angle"))
     rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
@@ -144,38 +211,25 @@ def main():
     for part in st["parts"]:
         if part["type"] != "cable":
             continue
-        mat = materials[part["material"]]
-        a = float(part["area"])
-        w = float(mat["density"]) * a * g
-        ea = float(mat["youngs_modulus"]) * a
-        ln = part["line"]
-        anchor = np.array(ln["from"], float)
-        fairlead = placed(ln["to"])
-        length = float(ln.get("length", np.linalg.norm(np.array(ln["to"], float) - anchor)))
-        dx, dz = fairlead[0] - anchor[0], fairlead[1] - anchor[1]
-        h, v, regime = catenary_fairlead(abs(dx), dz, length, w, ea, seabed is not None)
-        t_cat = math.hypot(h, v)
+        anchor = np.array(part["line"]["from"], float)
+        fairlead = placed(part["line"]["to"])
         probe = [p["name"] for p in st.get("probes", []) if p.get("cable") == part["name"]
                  and p.get("quantity") == "tension" and p.get("end") == "to" and p.get("component") == "magnitude"]
         if not probe:
             sys.exit(f"{args.case}: cable {part['name']} has no fairlead tension probe (end: to, component: magnitude)")
-        t_fe = mean(probe[0])
-        rows.append({"line": part["name"], "span_m": abs(dx), "height_m": dz, "regime": regime, "H_cat_N": h,
-                     "V_cat_N": v, "T_cat_N": t_cat, "T_fe_N": t_fe, "error": t_fe / t_cat - 1})
-        v_total += v
-        print(f"{part['name']}: fairlead {fairlead[0]:.5f}, {fairlead[1]:.5f} m (span {abs(dx):.5f}, height {dz:.5f}); "
-              f"catenary ({regime}) H = {h:.6g}, V = {v:.6g}, T = {t_cat:.6g} N; FE T = {t_fe:.6g} N: "
-              f"{100 * (t_fe / t_cat - 1):+.3f} %")
+        r = cable_catenary(part, materials, g, seabed, abs(fairlead[0] - anchor[0]), fairlead[1] - anchor[1],
+                           mean(probe[0]))
+        rows.append(r)
+        v_total += r["V_cat_N"]
+        print_catenary_row(r, f"{fairlead[0]:.5f}, {fairlead[1]:.5f} m")
     if rows:
         figures["fairlead_tension_error"] = max((r["error"] for r in rows), key=abs)
 
     if args.level_gauge:
-        sph = read_history(os.path.join(args.run, "sph", "history.csv"))
+        sph, st_ph, ts = sph_transient(args.run)
         swl = [float(p.get("still_water_level", 0)) for p in case.get("probes", []) if p["name"] == args.level_gauge]
         if not swl:
             sys.exit(f"{args.case}: no probe {args.level_gauge}")
-        st_ph = sph["phase"] == 1 if "phase" in sph else np.ones_like(sph["t"], bool)
-        ts = sph["t"][st_ph]
         eta = sph[args.level_gauge][st_ph][(ts >= t0 - 1e-12) & (ts <= t1 + 1e-12)]
         level = swl[0] + float(np.nanmean(eta))
         bottom = min(placed(p)[1] for p in poly)
@@ -187,11 +241,9 @@ def main():
               f"{100 * figures['draft_error']:+.3f} %")
 
     if args.wave_gauges:
-        sph = read_history(os.path.join(args.run, "sph", "history.csv"))
+        sph, st_ph, ts = sph_transient(args.run)
         paddle = [m for m in case.get("motions", {}).values() if m.get("type") == "piston_wave"]
         omega = 2 * math.pi / float(paddle[0]["period"])
-        st_ph = sph["phase"] == 1 if "phase" in sph else np.ones_like(sph["t"], bool)
-        ts = sph["t"][st_ph]
         ws = (ts >= t0) & (ts <= t1)
         amps = []
         for gname in args.wave_gauges.split(","):
@@ -204,21 +256,9 @@ def main():
         print(f"wave amplitude (first harmonic) at {args.wave_gauges}: {', '.join(f'{a:.5f}' for a in amps)} m "
               f"(mean {wave:.5f}); heave {heave:.5f} m: RAO {heave / wave:.4f}")
 
-    try:
-        s = json.load(open(os.path.join(args.run, "summary.json")))
-        m = (s.get("metrics", {}).get("sph") or {}).get("particles_through_structure")
-        if m is not None:
-            figures["particles_through_structure"] = float(m["value"])
-            print(f"particles_through_structure = {m['value']}")
-    except FileNotFoundError:
-        pass
-
-    for k, val in figures.items():
-        print(f"{k} = {val:+.5f}")
-    failed = check_requirements(figures, args.require, digits=5)
-    out = args.json or os.path.join(args.run, "moored_body.json")
-    with open(out, "w") as f:
-        json.dump({"figures": figures, "lines": rows, "window_s": [t0, t1]}, f, indent=1)
+    add_particles_through_structure(args.run, figures)
+    failed = report(figures, args, os.path.join(args.run, "moored_body.json"),
+                    {"figures": figures, "lines": rows, "window_s": [t0, t1]})
 
     if not args.no_plot:
         import matplotlib

@@ -27,36 +27,22 @@ Each --require prints "check NAME: |value| <= LIMIT: pass|FAIL"; exit 1 if any f
 It writes RUN_DIR/moored_body_3d.json and RUN_DIR/moored_body_3d.png (surge, heave, pitch, tensions, levels).
 """
 import argparse
-import json
 import math
 import os
 import sys
 
 import numpy as np
-import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from figure_checks import check_requirements  # noqa: E402
-from moored_body_analysis import catenary_fairlead, read_history  # noqa: E402
+from moored_body_analysis import (TransientWindow, add_common_arguments, add_particles_through_structure,  # noqa: E402
+                                  cable_catenary, load_run, print_catenary_row, report, sph_transient)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("case")
-    ap.add_argument("run")
-    ap.add_argument("--window", nargs=2, type=float, default=None, metavar=("T0", "T1"))
-    ap.add_argument("--level-gauge", default=None, help="wave gauge of the water level (draft_error)")
-    ap.add_argument("--require", action="append", default=[], metavar="FIGURE:LIMIT")
-    ap.add_argument("--json", default=None)
-    ap.add_argument("--no-plot", action="store_true")
+    add_common_arguments(ap)
     args = ap.parse_args()
-
-    try:
-        case = yaml.safe_load(open(args.case))
-        fe = read_history(os.path.join(args.run, "fe", "history.csv"))
-    except (OSError, yaml.YAMLError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        sys.exit(2)
+    case, fe = load_run(args)
     st = case["structure"]
     g = abs(float(case["gravity"][2]))
     rho = float(case["fluid"]["density"])
@@ -72,17 +58,8 @@ def main():
     seabed = st.get("seabed")
     name = body["name"]
 
-    transient = fe["phase"] == 1
-    t = fe["t"][transient]
-    t0, t1 = args.window if args.window else (0.0, min(1.0, t.max()))
-    sel = (t >= t0 - 1e-12) & (t <= t1 + 1e-12)
-    if sel.sum() < 1:
-        sys.exit(f"{args.run}: no transient rows in [{t0}, {t1}] s")
-
-    def mean(col):
-        if col not in fe:
-            sys.exit(f"{args.run}: fe/history.csv has no column {col}")
-        return float(np.mean(fe[col][transient][sel]))
+    win = TransientWindow(fe, args)
+    transient, t, t0, t1, mean = win.transient, win.t, win.t0, win.t1, win.mean
 
     figures = {}
     rows = []
@@ -90,32 +67,18 @@ def main():
     for part in st["parts"]:
         if part["type"] != "cable":
             continue
-        mat = materials[part["material"]]
-        a = float(part["area"])
-        w = float(mat["density"]) * a * g
-        ea = float(mat["youngs_modulus"]) * a
-        ln = part["line"]
-        anchor = np.array(ln["from"], float)
+        anchor = np.array(part["line"]["from"], float)
         nm = part["name"]
         fairlead = np.array([mean(f"{nm}.fairlead_{c}") for c in "xyz"])
-        length = float(ln.get("length", np.linalg.norm(np.array(ln["to"], float) - anchor)))
-        span = float(np.hypot(*(fairlead[:2] - anchor[:2])))
-        dz = fairlead[2] - anchor[2]
-        h, v, regime = catenary_fairlead(span, dz, length, w, ea, seabed is not None)
-        t_cat = math.hypot(h, v)
-        t_fe = mean(f"{nm}.fairlead_tension")
-        rows.append({"line": nm, "span_m": span, "height_m": dz, "regime": regime, "H_cat_N": h, "V_cat_N": v,
-                     "T_cat_N": t_cat, "T_fe_N": t_fe, "error": t_fe / t_cat - 1})
-        v_total += v
-        print(f"{nm}: fairlead {fairlead[0]:.4f}, {fairlead[1]:.4f}, {fairlead[2]:.4f} m (span {span:.4f}, height "
-              f"{dz:.4f}); catenary ({regime}) H = {h:.6g}, V = {v:.6g}, T = {t_cat:.6g} N; FE T = {t_fe:.6g} N: "
-              f"{100 * (t_fe / t_cat - 1):+.3f} %")
+        r = cable_catenary(part, materials, g, seabed, float(np.hypot(*(fairlead[:2] - anchor[:2]))),
+                           fairlead[2] - anchor[2], mean(f"{nm}.fairlead_tension"))
+        rows.append(r)
+        v_total += r["V_cat_N"]
+        print_catenary_row(r, f"{fairlead[0]:.5f}, {fairlead[1]:.5f}, {fairlead[2]:.5f} m")
     if rows:
         figures["fairlead_tension_error"] = max((r["error"] for r in rows), key=abs)
 
-    sph = read_history(os.path.join(args.run, "sph", "history.csv"))
-    st_ph = sph["phase"] == 1 if "phase" in sph else np.ones_like(sph["t"], bool)
-    ts = sph["t"][st_ph]
+    sph, st_ph, ts = sph_transient(args.run)
     swl = {p["name"]: float(p.get("still_water_level", 0)) for p in case.get("probes", []) if p.get("type") == "wave_gauge"}
     if args.level_gauge:
         if args.level_gauge not in swl:
@@ -130,14 +93,7 @@ def main():
               f"(M g + sum V = {mass * g:.6g} + {v_total:.6g} N over rho g pi r^2) {d_arch:.5f} m: "
               f"{100 * figures['draft_error']:+.3f} %")
 
-    try:
-        s = json.load(open(os.path.join(args.run, "summary.json")))
-        m = (s.get("metrics", {}).get("sph") or {}).get("particles_through_structure")
-        if m is not None:
-            figures["particles_through_structure"] = float(m["value"])
-            print(f"particles_through_structure = {m['value']}")
-    except FileNotFoundError:
-        pass
+    add_particles_through_structure(args.run, figures)
 
     # the histories in the wave: surge and heave of the centre of gravity from its start, pitch and roll of the
     # axis (keel centre -> top centre; pitch positive when the top leans towards +x)
@@ -155,12 +111,8 @@ def main():
           f"{extremes['heave_m'][0]:+.2f}/{extremes['heave_m'][1]:+.2f} m, pitch {extremes['pitch_deg'][0]:+.1f}/"
           f"{extremes['pitch_deg'][1]:+.1f} deg, roll {extremes['roll_deg'][0]:+.1f}/{extremes['roll_deg'][1]:+.1f} deg")
 
-    for k, val in figures.items():
-        print(f"{k} = {val:+.5f}")
-    failed = check_requirements(figures, args.require, digits=5)
-    out = args.json or os.path.join(args.run, "moored_body_3d.json")
-    with open(out, "w") as f:
-        json.dump({"figures": figures, "lines": rows, "window_s": [t0, t1], "extremes": extremes}, f, indent=1)
+    failed = report(figures, args, os.path.join(args.run, "moored_body_3d.json"),
+                    {"figures": figures, "lines": rows, "window_s": [t0, t1], "extremes": extremes})
 
     if not args.no_plot:
         import matplotlib
