@@ -16,6 +16,7 @@
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/common/sim_clock.hpp"
 #include "wavestrike/sph/decomposition.hpp"
+#include "wavestrike/sph/relaxation.hpp"
 #include "wavestrike/sph/restart_io.hpp"
 #include "wavestrike/sph/simulation.hpp"
 #include "wavestrike/sph/solver.hpp"
@@ -192,17 +193,7 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
       const auto& rx = c.relaxation;
       s.set_damping(rx.damping);
       double ke_scale = 1, ke_ratio = 0;
-      if (root) {
-        const auto& p = sim->solver().particles();
-        double fluid_mass = 0, zmax = -1e300, zmin = 1e300;
-        for (std::size_t i = 0; i < p.size(); ++i)
-          if (p.is_fluid(i)) {
-            fluid_mass += p.mass[i];
-            zmax = std::max(zmax, p.x[i][D - 1]);
-            zmin = std::min(zmin, p.x[i][D - 1]);
-          }
-        ke_scale = fluid_mass * std::max(c.gravity_magnitude(), 1e-12) * (zmax - zmin + c.dp);
-      }
+      if (root) ke_scale = relaxation_energy_scale(sim->solver().particles(), c);
       const std::int64_t relax_end = SimClock::to_ticks_nearest(rx.max_time);
       while (s.clock().ticks() < relax_end) {
         const std::int64_t dt = std::min(SimClock::to_ticks_floor(s.stable_time_step()), relax_end - s.clock().ticks());
@@ -214,7 +205,7 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
           std::int64_t stop = 0;
           if (root) {
             ke_ratio = sim->solver().kinetic_energy() / ke_scale;
-            stop = ke_ratio < rx.kinetic_energy_tolerance && sim->solver().clock().time() > 0.05 * rx.max_time;
+            stop = relaxation_converged(rx, ke_ratio, sim->solver().clock().time());
           }
           if (link.broadcast_from_root(stop)) break;
         }
@@ -222,12 +213,7 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
       mirror_now();
       if (root) {
         ke_ratio = sim->solver().kinetic_energy() / ke_scale;
-        extra["relaxation"] = {{"time", s.clock().time()},
-                               {"steps", s.clock().step()},
-                               {"kinetic_energy_ratio", ke_ratio},
-                               {"converged", ke_ratio < rx.kinetic_energy_tolerance}};
-        spdlog::info("relaxation ended at t = {:.4g} s after {} steps, E_k/(M g H) = {:.3g}", s.clock().time(),
-                     s.clock().step(), ke_ratio);
+        extra["relaxation"] = relaxation_report(rx, s.clock().time(), s.clock().step(), ke_ratio);
       }
       s.reset_after_relaxation();
       mirror_now();

@@ -19,6 +19,7 @@
 #include "wavestrike/sph/analysis.hpp"
 #include "wavestrike/sph/particle_frame.hpp"
 #include "wavestrike/sph/probes.hpp"
+#include "wavestrike/sph/relaxation.hpp"
 #include "wavestrike/sph/restart_io.hpp"
 #include "wavestrike/sph/simulation.hpp"
 #include "wavestrike/sph/solver.hpp"
@@ -58,15 +59,7 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
     return common::kExitBadInput;
   }
   const double dt0 = s0.stable_time_step();
-  const double mach_height = [&] {
-    double zmax = -1e300, zmin = 1e300;
-    for (std::size_t i = 0; i < s0.particles().size(); ++i)
-      if (s0.particles().is_fluid(i)) {
-        zmax = std::max(zmax, s0.particles().x[i][D - 1]);
-        zmin = std::min(zmin, s0.particles().x[i][D - 1]);
-      }
-    return zmax - zmin + c.dp;
-  }();
+  const double mach_height = fluid_height(s0.particles(), c);
   spdlog::info("case '{}' ({}D): {} fluid + {} wall particles, dp = {} m, h = {} m, c0 = {} m/s, dt0 = {:.3g} s",
                c.name, D, s0.fluid_count(), s0.wall_count(), c.dp, c.h(), c.c0, dt0);
   for (const auto& w : c.warnings) spdlog::warn("{}: {}", c.file, w);
@@ -111,10 +104,7 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
     if (c.relaxation.enabled && !opt.restart) {
       const auto& rx = c.relaxation;
       s.set_damping(rx.damping);
-      double fluid_mass = 0;
-      for (std::size_t i = 0; i < s.particles().size(); ++i)
-        if (s.particles().is_fluid(i)) fluid_mass += s.particles().mass[i];
-      const double ke_scale = fluid_mass * std::max(g, 1e-12) * mach_height;
+      const double ke_scale = relaxation_energy_scale(s.particles(), c);
       const std::int64_t relax_end = SimClock::to_ticks_nearest(rx.max_time);
       double ke_ratio = 0;
       spdlog::info("dynamic relaxation: damping {} 1/s, until E_k/(M g H) < {} or {} s", rx.damping,
@@ -124,16 +114,11 @@ int run_dim(const SphCase& c, const RunOptions& opt) {
         sim.step(dt);
         if (s.clock().step() % 20 == 0) {
           ke_ratio = s.kinetic_energy() / ke_scale;
-          if (ke_ratio < rx.kinetic_energy_tolerance && s.clock().time() > 0.05 * rx.max_time) break;
+          if (relaxation_converged(rx, ke_ratio, s.clock().time())) break;
         }
       }
       ke_ratio = s.kinetic_energy() / ke_scale;
-      extra["relaxation"] = {{"time", s.clock().time()},
-                             {"steps", s.clock().step()},
-                             {"kinetic_energy_ratio", ke_ratio},
-                             {"converged", ke_ratio < rx.kinetic_energy_tolerance}};
-      spdlog::info("relaxation ended at t = {:.4g} s after {} steps, E_k/(M g H) = {:.3g}", s.clock().time(),
-                   s.clock().step(), ke_ratio);
+      extra["relaxation"] = relaxation_report(rx, s.clock().time(), s.clock().step(), ke_ratio);
       s.reset_after_relaxation();
       sim.write_restart("relaxed");
     }

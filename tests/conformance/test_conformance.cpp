@@ -342,26 +342,11 @@ INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(fixtures()),
                          [](const ::testing::TestParamInfo<Fixture>& i) { return i.param.name; });
 
 #ifdef WAVESTRIKE_HAVE_CCX
-/// Rows of a CSV file without a header line, as numbers.
-std::vector<std::vector<double>> read_csv_rows_no_header(const std::string& file) {
+/// Rows of a CSV file as numbers, after `skip` header lines.
+std::vector<std::vector<double>> read_csv_rows(const std::string& file, int skip = 1) {
   std::ifstream in(file);
   std::string line;
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::vector<double> vals;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) vals.push_back(std::stod(cell));
-    rows.push_back(std::move(vals));
-  }
-  return rows;
-}
-
-/// Rows of a CSV file with a header line, as numbers.
-std::vector<std::vector<double>> read_csv_rows(const std::string& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
+  for (int k = 0; k < skip; ++k) std::getline(in, line);
   std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     std::vector<double> vals;
@@ -380,13 +365,14 @@ std::vector<std::vector<double>> read_csv_rows(const std::string& file) {
 // the mass on the nodes, and every node moves at |v|). The explicit central difference conserves a
 // shadow energy, not this one exactly: the tolerance 1 % allows its O((omega h)^2) oscillation (here
 // omega h ~ 0.1); the run must also turn most of the energy into strain (a stalled block would pass).
-// DISABLED_ because it fails, and the failure is ccx's (docs/notes/issue-14.md, Session 4): run with
-// `conformance_tests --gtest_also_run_disabled_tests --gtest_filter='CalculixEnergies*'` it gives
-// largest |KE + IE - E0| / E0 = 0.671 (IE reaches 0.982 E0): ccx's energy[1] is the kinetic energy of the
-// consistent mass matrix (a third of the lumped one for this linear velocity field: 3 KE + IE = E0 within
-// 0.7 % at every sample), while its explicit dynamics integrates with the lumped masses. Passing needs the
-// kinetic energy from ccx's lumped mass vector, which the hooks do not see yet.
-TEST(CalculixEnergies, DISABLED_VibratingBlockConservesKineticPlusInternalEnergy) {
+// A known shortfall, checked as such (docs/notes/issue-14.md, Session 4): the largest |KE + IE - E0| / E0 is
+// 0.671 (IE reaches 0.982 E0). ccx's energy[1] is the kinetic energy of the consistent mass matrix, a third of
+// the lumped one for this linear velocity field, while its explicit dynamics integrates with the lumped
+// masses. The test checks that KE + IE misses E0 by more than 10 % and prints |3 KE + IE - E0| / E0 beside it
+// (0.026: the diagnosis, up to the step's own error; the notes had 0.7 %, not reproduced, so it is not
+// asserted). When the hooks send the lumped kinetic energy (from ccx's mass vector) the check fails: then
+// KE + IE within 1 % of E0 becomes the check.
+TEST(CalculixEnergies, VibratingBlockKineticEnergyIsTheConsistentMassOneKnownShortfall) {
   const double mass = 2.0, v0 = 0.1;  // kg per metre, m/s
   const std::string d = test_dir("calculix_energies");
   const std::string deck = write_file(
@@ -412,18 +398,20 @@ TEST(CalculixEnergies, DISABLED_VibratingBlockConservesKineticPlusInternalEnergy
   ASSERT_GT(rows.size(), 100u);
   const double e0 = 0.5 * mass * v0 * v0;
   EXPECT_TRUE(std::isnan(rows.front()[1])) << "t = 0: before ccx's first increment its energies are unknown";
-  double worst = 0, most_internal = 0;
+  double worst = 0, worst_consistent = 0, most_internal = 0;
   for (std::size_t k = 1; k < rows.size(); ++k) {
     const auto& row = rows[k];
     ASSERT_EQ(row.size(), 4u);
     EXPECT_TRUE(std::isfinite(row[1]) && std::isfinite(row[2])) << "t = " << row[0];
     worst = std::max(worst, std::abs(row[1] + row[2] - e0) / e0);
+    worst_consistent = std::max(worst_consistent, std::abs(3 * row[1] + row[2] - e0) / e0);
     most_internal = std::max(most_internal, row[2] / e0);
   }
-  EXPECT_LE(worst, 0.01) << "kinetic + internal energy off the initial energy";
+  EXPECT_GT(worst, 0.10) << "the known shortfall is gone: KE + IE is within 10 % of E0; make it the check";
   EXPECT_GE(most_internal, 0.5) << "the block must vibrate (strain energy up to most of the initial energy)";
   std::printf("[calculix] vibrating block: %zu samples to t = %.3g s, largest |KE + IE - E0| / E0 = %.3g, "
-              "largest IE / E0 = %.3f (E0 = %.4g J/m)\n", rows.size(), rows.back()[0], worst, most_internal, e0);
+              "|3 KE + IE - E0| / E0 = %.3g, largest IE / E0 = %.3f (E0 = %.4g J/m)\n", rows.size(), rows.back()[0],
+              worst, worst_consistent, most_internal, e0);
 }
 
 // Shells on the interface: a free square S4R plate (0.4 m x 0.4 m, 4 x 4 elements, t = 0.02 m, rho 1000;
@@ -479,7 +467,7 @@ TEST(CalculixShells, FreeS4RPlateDeclaresItsShellNodesAndItsMassCentreMovesAsNFO
   }
   const double az = static_cast<double>(nn) * fz / (rho * a * a * t) - g;
   // states.csv: window, phase, t_ticks, then x (n*3) and v (n*3)
-  const auto rows = read_csv_rows_no_header(d + "/out/sph/states.csv");
+  const auto rows = read_csv_rows(d + "/out/sph/states.csv", 0);
   ASSERT_GT(rows.size(), 50u);
   double worst = 0;
   for (const auto& row : rows) {

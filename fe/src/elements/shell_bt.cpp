@@ -9,6 +9,55 @@
 namespace wavestrike::fe {
 
 namespace {
+
+/// The co-rotational frame of a quad (Belytschko, Lin & Tsay 1984, eq. 2: e3 normal to the diagonals, e1 along
+/// 1-2) and, in it, the nodes' in-plane coordinates about the centre, their velocities and rotation rates, the
+/// area and the one-point gradients b1, b2 (BLT eq. 4). False (normal_found false) when the diagonals are
+/// parallel; area and gradients are set only when it returns true, the gradients only for a positive area.
+struct QuadFrame {
+  Eigen::Matrix3d rot;
+  Real xh[4], yh[4], vx[4], vy[4], vz[4], wx[4], wy[4], b1[4], b2[4];
+  Real area = 0;
+  bool normal_found = false;
+};
+
+bool quad_frame(const Eigen::Vector3d (&p)[4], const Eigen::Vector3d (&vel)[4], const Eigen::Vector3d (&om)[4], QuadFrame& f) {
+  using V3 = Eigen::Vector3d;
+  V3 e3 = (p[2] - p[0]).cross(p[3] - p[1]);
+  const Real n3 = e3.norm();
+  if (!(n3 > 0)) return false;
+  f.normal_found = true;
+  e3 /= n3;
+  V3 e1 = (p[1] - p[0]) - (p[1] - p[0]).dot(e3) * e3;
+  e1.normalize();
+  const V3 e2 = e3.cross(e1);
+  f.rot.row(0) = e1;
+  f.rot.row(1) = e2;
+  f.rot.row(2) = e3;
+  const V3 c = 0.25 * (p[0] + p[1] + p[2] + p[3]);
+  for (int i = 0; i < 4; ++i) {
+    const V3 d = f.rot * (p[i] - c);
+    f.xh[i] = d[0];
+    f.yh[i] = d[1];
+    const V3 vl = f.rot * vel[i];
+    const V3 wl = f.rot * om[i];
+    f.vx[i] = vl[0];
+    f.vy[i] = vl[1];
+    f.vz[i] = vl[2];
+    f.wx[i] = wl[0];
+    f.wy[i] = wl[1];
+  }
+  const Real* xh = f.xh;
+  const Real* yh = f.yh;
+  f.area = 0.5 * ((xh[2] - xh[0]) * (yh[3] - yh[1]) + (xh[1] - xh[3]) * (yh[2] - yh[0]));
+  if (f.area > 0) {
+    const Real inv2a = 1 / (2 * f.area);
+    const Real c1[4] = {(yh[1] - yh[3]), (yh[2] - yh[0]), (yh[3] - yh[1]), (yh[0] - yh[2])};
+    const Real c2[4] = {(xh[3] - xh[1]), (xh[0] - xh[2]), (xh[1] - xh[3]), (xh[2] - xh[0])};
+    for (int i = 0; i < 4; ++i) f.b1[i] = c1[i] * inv2a, f.b2[i] = c2[i] * inv2a;
+  }
+  return true;
+}
 void gauss_points(int n, Real* z, Real* w) {
   // Gauss-Legendre on [-1, 1] by Newton on P_n
   if (n == 1) {
@@ -117,89 +166,40 @@ void ShellSet::compute(const std::vector<Vec<3>>& x, const std::vector<Vec<3>>& 
       continue;
     }
     const auto& nd = nodes[e];
-    const V3 x1 = x[nd[0]], x2 = x[nd[1]], x3 = x[nd[2]], x4 = x[nd[3]];
-    // co-rotational frame (Belytschko, Lin & Tsay 1984, eq. 2): e3 normal to the diagonals, e1 along 1-2
-    V3 e3 = (x3 - x1).cross(x4 - x2);
-    const Real n3 = e3.norm();
     status[e] = 0;
-    if (!(n3 > 0)) {
+    const V3 vn[4] = {v[nd[0]], v[nd[1]], v[nd[2]], v[nd[3]]}, wn[4] = {omega[nd[0]], omega[nd[1]], omega[nd[2]], omega[nd[3]]};
+    const V3 xn[4] = {x[nd[0]], x[nd[1]], x[nd[2]], x[nd[3]]};
+    QuadFrame now;
+    if (!quad_frame(xn, vn, wn, now) || !(now.area > 0)) {
+      if (now.normal_found) area[e] = now.area;
       status[e] = 1;
       stable_dt[e] = 0;
       continue;
     }
-    e3 /= n3;
-    V3 e1 = (x2 - x1) - (x2 - x1).dot(e3) * e3;
-    e1.normalize();
-    const V3 e2 = e3.cross(e1);
-    Eigen::Matrix3d rot;
-    rot.row(0) = e1;
-    rot.row(1) = e2;
-    rot.row(2) = e3;
-    const V3 xc = 0.25 * (x1 + x2 + x3 + x4);
-    Real xh[4], yh[4], vx[4], vy[4], vz[4], wx[4], wy[4];
-    for (int i = 0; i < 4; ++i) {
-      const V3 d = rot * (x[nd[i]] - xc);
-      xh[i] = d[0];
-      yh[i] = d[1];
-      const V3 vl = rot * v[nd[i]];
-      const V3 wl = rot * omega[nd[i]];
-      vx[i] = vl[0];
-      vy[i] = vl[1];
-      vz[i] = vl[2];
-      wx[i] = wl[0];
-      wy[i] = wl[1];
-    }
-    const Real a = 0.5 * ((xh[2] - xh[0]) * (yh[3] - yh[1]) + (xh[1] - xh[3]) * (yh[2] - yh[0]));
-    area[e] = a;
-    if (!(a > 0)) {
-      status[e] = 1;
-      stable_dt[e] = 0;
-      continue;
-    }
-    const Real inv2a = 1 / (2 * a);
-    const Real b1[4] = {(yh[1] - yh[3]) * inv2a, (yh[2] - yh[0]) * inv2a, (yh[3] - yh[1]) * inv2a, (yh[0] - yh[2]) * inv2a};
-    const Real b2[4] = {(xh[3] - xh[1]) * inv2a, (xh[0] - xh[2]) * inv2a, (xh[1] - xh[3]) * inv2a, (xh[2] - xh[0]) * inv2a};
+    area[e] = now.area;
+    const Eigen::Matrix3d& rot = now.rot;
+    const Real a = now.area;
+    const Real* xh = now.xh;
+    const Real* yh = now.yh;
+    const Real* b1 = now.b1;
+    const Real* b2 = now.b2;
     // The rates of the step from x^{n-1} to x^n: by default in the frame and gradients of x^n (BLT); with
     // midstep_strain in those of the mid-step x^{n-1/2} = x^n - dt/2 v^{n-1/2} (Hughes & Winget 1980: the strain
     // increment is then second-order accurate and the element's sigma:d_eps matches the work of its nodal
-    // forces over the step to second order; the forces stay at x^n).
-    Real rb1[4], rb2[4], rvx[4], rvy[4], rvz[4], rwx[4], rwy[4], rxh[4], ryh[4];
-    for (int i = 0; i < 4; ++i) {
-      rb1[i] = b1[i], rb2[i] = b2[i], rvx[i] = vx[i], rvy[i] = vy[i], rvz[i] = vz[i], rwx[i] = wx[i], rwy[i] = wy[i];
-      rxh[i] = xh[i], ryh[i] = yh[i];
-    }
+    // forces over the step to second order; the forces stay at x^n). A mid-step quad with no normal keeps
+    // everything of x^n; one of no area keeps the gradients of x^n.
+    QuadFrame rates = now;
     if (midstep_strain && dt > 0) {
-      V3 y[4];
-      for (int i = 0; i < 4; ++i) y[i] = x[nd[i]] - 0.5 * dt * v[nd[i]];
-      V3 m3 = (y[2] - y[0]).cross(y[3] - y[1]);
-      const Real mn3 = m3.norm();
-      if (mn3 > 0) {
-        m3 /= mn3;
-        V3 m1 = (y[1] - y[0]) - (y[1] - y[0]).dot(m3) * m3;
-        m1.normalize();
-        const V3 m2 = m3.cross(m1);
-        Eigen::Matrix3d rm;
-        rm.row(0) = m1;
-        rm.row(1) = m2;
-        rm.row(2) = m3;
-        const V3 yc = 0.25 * (y[0] + y[1] + y[2] + y[3]);
-        for (int i = 0; i < 4; ++i) {
-          const V3 d = rm * (y[i] - yc);
-          rxh[i] = d[0];
-          ryh[i] = d[1];
-          const V3 vl = rm * v[nd[i]];
-          const V3 wl = rm * omega[nd[i]];
-          rvx[i] = vl[0], rvy[i] = vl[1], rvz[i] = vl[2], rwx[i] = wl[0], rwy[i] = wl[1];
-        }
-        const Real am = 0.5 * ((rxh[2] - rxh[0]) * (ryh[3] - ryh[1]) + (rxh[1] - rxh[3]) * (ryh[2] - ryh[0]));
-        if (am > 0) {
-          const Real inv2am = 1 / (2 * am);
-          const Real c1[4] = {(ryh[1] - ryh[3]), (ryh[2] - ryh[0]), (ryh[3] - ryh[1]), (ryh[0] - ryh[2])};
-          const Real c2[4] = {(rxh[3] - rxh[1]), (rxh[0] - rxh[2]), (rxh[1] - rxh[3]), (rxh[2] - rxh[0])};
-          for (int i = 0; i < 4; ++i) rb1[i] = c1[i] * inv2am, rb2[i] = c2[i] * inv2am;
-        }
+      const V3 ym[4] = {xn[0] - 0.5 * dt * vn[0], xn[1] - 0.5 * dt * vn[1], xn[2] - 0.5 * dt * vn[2], xn[3] - 0.5 * dt * vn[3]};
+      QuadFrame m;
+      if (quad_frame(ym, vn, wn, m)) {
+        rates = m;
+        if (!(m.area > 0))
+          for (int i = 0; i < 4; ++i) rates.b1[i] = now.b1[i], rates.b2[i] = now.b2[i];
       }
     }
+    const Real *rb1 = rates.b1, *rb2 = rates.b2, *rvx = rates.vx, *rvy = rates.vy, *rvz = rates.vz, *rwx = rates.wx, *rwy = rates.wy;
+    const Real *rxh = rates.xh, *ryh = rates.yh;
     // mid-surface rates: membrane, curvature, transverse shear (BLT eqs. 5-7, one-point quadrature)
     Real dxx = 0, dyy = 0, dxy = 0, kxx = 0, kyy = 0, kxy = 0, gxz = 0, gyz = 0;
     for (int i = 0; i < 4; ++i) {

@@ -199,9 +199,10 @@ TEST(Contact, StiffnessFromGapHoldsAParticleAtThePressureForce3D) { check_gap_st
 TEST(Contact, PressureScaledStiffnessHoldsTheGapAtEveryPressure2D) { check_pressure_scaled_gap<2>(); }
 TEST(Contact, PressureScaledStiffnessHoldsTheGapAtEveryPressure3D) { check_pressure_scaled_gap<3>(); }
 
-TEST(Contact, PressureScalingNeedsTheGapForm) {
+// A contact section the parser must refuse, naming the file and line (`at`) and saying why (`why`).
+void expect_contact_refused(const std::string& contact, const std::string& at, const std::string& why) {
   const std::string text = R"(
-name: scaled
+name: refused
 dimension: 2
 time: {end: 1.0, output_interval: 0.1}
 fluid: {density: 1000, sound_speed: 20, gravity: [0, 0]}
@@ -210,39 +211,22 @@ geometry:
   domain: {min: [-0.1, -0.1], max: [0.3, 0.3]}
   fluid:
     - box: {min: [0, 0], max: [0.1, 0.1]}
-contact:
-  stiffness: 2000.0
-  scaling: pressure
-)";
+)" + contact;
   try {
-    parse_sph_case(common::CaseNode::load_string(text, "scaled.yaml"));
-    FAIL() << "accepted scaling: pressure with a fixed stiffness";
+    parse_sph_case(common::CaseNode::load_string(text, "refused.yaml"));
+    FAIL() << "accepted " << contact;
   } catch (const common::CaseError& e) {
-    EXPECT_NE(std::string(e.what()).find("scaled.yaml:13"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("scaling"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(at), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
   }
 }
 
+TEST(Contact, PressureScalingNeedsTheGapForm) {
+  expect_contact_refused("contact:\n  stiffness: 2000.0\n  scaling: pressure\n", "refused.yaml:13", "scaling");
+}
+
 TEST(Contact, GapAndStiffnessAreExclusive) {
-  const std::string text = R"(
-name: both
-dimension: 2
-time: {end: 1.0, output_interval: 0.1}
-fluid: {density: 1000, sound_speed: 20, gravity: [0, 0]}
-numerics: {particle_spacing: 0.01}
-geometry:
-  domain: {min: [-0.1, -0.1], max: [0.3, 0.3]}
-  fluid:
-    - box: {min: [0, 0], max: [0.1, 0.1]}
-contact: {stiffness: 2000.0, gap: 0.75, design_pressure: 500}
-)";
-  try {
-    parse_sph_case(common::CaseNode::load_string(text, "both.yaml"));
-    FAIL() << "accepted both stiffness and gap";
-  } catch (const common::CaseError& e) {
-    EXPECT_NE(std::string(e.what()).find("both.yaml:11"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
-  }
+  expect_contact_refused("contact: {stiffness: 2000.0, gap: 0.75, design_pressure: 500}\n", "refused.yaml:11", "not both");
 }
 
 }  // namespace
