@@ -14,8 +14,9 @@ von Karman 1929).
   position along the face, one spacing per bin (--smooth S: averaged over 2S + 1 bins; S = 1 is about the
   support 2h, and measured worse here: docs/notes/issue-12.md); c on that side is the horizontal coordinate of the bin of the largest mean pressure; c(t) is the mean of both sides. half_width_error = the RMS over the frames of
   (c - c_Wagner) / c_Wagner, c_Wagner = (pi/2) V t / tan(beta).
-t = 0 when the wedge as the water sees it (its nodes less the contact layer's dp/4 offset, the case's README)
-touches the free surface.
+t = 0 when the wedge as the water sees it touches the free surface: with the contact potential its nodes less
+the contact layer's dp/4 offset (the case's README); with boundary particles (--interface boundary_particles) the
+nodes' surface itself, the fluid's boundary being the surface the boundary particles lie under.
 
 Usage: /usr/bin/python3 scripts/wedge_entry_analysis.py RUN_DIR [--beta 20 --speed 2 --keel 0.50266044
        --surface 0.5 --dp 0.01 --t-from 0.01] [--check-force] [--max-half-width-error 0.10]
@@ -97,6 +98,8 @@ def main(argv=None):
     ap.add_argument("--t-from", type=float, default=0.01)
     ap.add_argument("--smooth", type=int, default=0,
                     help="average the pressure over 2 SMOOTH + 1 bins of dp along the face (0: none)")
+    ap.add_argument("--interface", choices=("contact_potential", "boundary_particles"), default="contact_potential",
+                    help="the run's interface model: where the water sees the wedge's surface (t = 0)")
     ap.add_argument("--theory", default=THEORY)
     ap.add_argument("--check-force", action="store_true",
                     help="fail unless von Karman < force_coefficient < Wagner and closer to Wagner")
@@ -107,8 +110,10 @@ def main(argv=None):
     cw, cvk = th["F_over_rhoV3t_wagner"], th["F_over_rhoV3t_vonkarman"]
     kw, kvk = th["c_over_Vt_wagner"], th["c_over_Vt_vonkarman"]
     V = a.speed
-    # the wedge as the water sees it: nodes less dp/4 along the normal (vertical offset dp/4 / cos beta)
-    t0 = (a.keel - 0.25 * a.dp / math.cos(beta) - a.surface) / V
+    # the wedge as the water sees it: with the potential, nodes less dp/4 along the normal (vertical offset
+    # dp/4 / cos beta); with boundary particles, the nodes' surface
+    offset = 0.25 * a.dp if a.interface == "contact_potential" else 0.0
+    t0 = (a.keel - offset / math.cos(beta) - a.surface) / V
 
     h = history(os.path.join(a.run_dir, "sph", "history.csv"))
     t, F = h["t"] - t0, h["contact_force_y"]
@@ -146,6 +151,7 @@ def main(argv=None):
                              "frames": len(ct), "t": ct.tolist(), "c": cc.tolist(), "c_wagner": c_wagner.tolist(),
                              "note": "RMS of (c - c_Wagner)/c_Wagner over the field frames, c at the pressure peak"},
         "t0_shift": t0,
+        "interface": a.interface,
     }
     with open(os.path.join(a.run_dir, "wedge_metrics.json"), "w") as fh:
         json.dump(metrics, fh, indent=2)

@@ -30,7 +30,10 @@ using V2 = Vec<2>;
 double channel_added_mass(const std::string& case_file, double accel, double relax) {
   const SphCase c = parse_sph_case(common::CaseNode::load_file(case_file));
   Solver<2> s(c, build_particles<2>(c));
-  const double R = 1.0, xc = 3.0, yc = 1.9, spacing = 0.025, rho = 1000;
+  // AM_CENTRE="x,y" moves the cylinder for a case copy in another tank (a diagnostic; the test uses the case's)
+  double xc = 3.0, yc = 1.9;
+  if (const char* centre = std::getenv("AM_CENTRE")) std::sscanf(centre, "%lf,%lf", &xc, &yc);
+  const double R = 1.0, spacing = 0.025, rho = 1000;
   const int n = static_cast<int>(std::lround(2 * M_PI * R / spacing));
   InterfaceNodes<2> nodes;
   std::vector<V2> x0;
@@ -57,11 +60,29 @@ double channel_added_mass(const std::string& case_file, double accel, double rel
     if (s.clock().time() > relax - 0.2) f_held += total_fy() * dt, held_span += dt;
   }
   f_held /= held_span;
+  // AM_DUMP=PREFIX (a diagnostic): the particles within 0.5 m of the cylinder's surface, held and at the end
+  // (x y p kind motion), to compare the surface pressure with potential flow's.
+  auto dump = [&](const char* tag) {
+    const char* prefix = std::getenv("AM_DUMP");
+    if (!prefix) return;
+    FILE* f = std::fopen((std::string(prefix) + tag).c_str(), "w");
+    const auto& P = s.particles();
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const V2 r = P.x[i] - V2(xc, yc);
+      if (r.norm() < R + 0.5) std::fprintf(f, "%.6f %.6f %.3f %d %d\n", P.x[i][0], P.x[i][1], P.p[i], int(P.kind[i]), int(P.motion[i]));
+    }
+    std::fclose(f);
+  };
+  dump(".held");
   s.reset_after_relaxation();
   s.update_contact();
   const double tau = 0.1, t1 = tau + 0.05, t2 = tau + (std::getenv("AM_WINDOW") ? std::atof(std::getenv("AM_WINDOW")) : 0.3), w = M_PI / tau;
   FILE* trace = std::getenv("AM_TRACE") ? std::fopen(std::getenv("AM_TRACE"), "w") : nullptr;
-  double impulse = 0, span = 0;
+  // AM_SPIN=1 (a diagnostic): the cylinder spins about its axis instead, its surface speed following the
+  // same profile; potential flow exerts no torque on it, so the torque measures the tangential resistance
+  // of the boundary particles' surface.
+  const bool spin = std::getenv("AM_SPIN") != nullptr;
+  double impulse = 0, span = 0, torque_impulse = 0;
   while (s.clock().time() < t2) {
     const double dt = s.stable_time_step();
     s.step(common::SimClock::to_ticks_nearest(dt));
@@ -76,15 +97,31 @@ double channel_added_mass(const std::string& case_file, double accel, double rel
       disp = x_tau + v_tau * (t - tau) + 0.5 * accel * (t - tau) * (t - tau);
     }
     for (int k = 0; k < n; ++k) {
-      nodes.x[k] = x0[k] + V2(0, disp);
-      nodes.v[k] = V2(0, vel);
+      if (spin) {
+        const double th = disp / R, c = std::cos(th), sn = std::sin(th);
+        const V2 r0 = x0[k] - V2(xc, yc), r(c * r0[0] - sn * r0[1], sn * r0[0] + c * r0[1]);
+        nodes.x[k] = V2(xc, yc) + r;
+        nodes.v[k] = (vel / R) * V2(-r[1], r[0]);
+      } else {
+        nodes.x[k] = x0[k] + V2(0, disp);
+        nodes.v[k] = V2(0, vel);
+      }
     }
     s.update_contact();
     const double df = total_fy() - f_held;
-    if (t > t1) impulse += df * dt, span += dt;
-    if (trace) std::fprintf(trace, "%.6f %.6f\n", t, -df / (rho * M_PI * R * R * accel));
+    double torque = 0;
+    for (int k = 0; k < n; ++k) {
+      const V2 r = nodes.x[k] - V2(xc, yc);
+      torque += r[0] * nodes.force[k][1] - r[1] * nodes.force[k][0];
+    }
+    if (t > t1) impulse += df * dt, span += dt, torque_impulse += torque * dt;
+    if (trace) std::fprintf(trace, "%.6f %.6f %.6f %.6f\n", t, -df / (rho * M_PI * R * R * accel), torque, vel);
   }
   if (trace) std::fclose(trace);
+  dump(".end");
+  if (spin)
+    std::printf("spinning cylinder: mean torque %.2f N m/m over %.2f-%.2f s; as a shear stress T / (2 pi R^2) %.2f Pa\n",
+                torque_impulse / span, t1, t2, torque_impulse / span / (2 * M_PI * R * R));
   std::printf("held force %.1f N/m (Archimedes rho g pi R^2 = %.1f)\n", f_held, rho * 9.81 * M_PI * R * R);
   return -(impulse / span) / (rho * M_PI * R * R * accel);
 }

@@ -112,6 +112,25 @@ set_tests_properties(coupled_wedge_constant_speed_2d_force_coefficient coupled_w
 set_tests_properties(coupled_wedge_constant_speed_2d_half_width_error PROPERTIES
   PASS_REGULAR_EXPRESSION "half_width_error [0-9.]+ over [0-9]+ frames \\(tolerance 0.1\\): FAIL")
 
+# Issue 11: the same wedge with boundary particles (case_boundary_particles.yaml, one key different; the
+# analysis takes t = 0 at the nodes' surface, --interface boundary_particles). Measured (session 5): force
+# coefficient 50.2 (met, 14 % below Wagner against the potential's 24 %); half-width 13.3 % RMS (missed, the
+# potential's 19.4 %): an expected failure on the analysis' FAIL line, as above.
+set(wedge_bp_dir ${CMAKE_CURRENT_BINARY_DIR}/runs/wedge_constant_speed_2d_boundary_particles)
+add_coupled_case_run(wedge_constant_speed_2d_boundary_particles wedge_constant_speed_2d/case_boundary_particles.yaml
+  validation 600 wedge_constant_speed_2d_boundary_particles)
+add_test(NAME coupled_wedge_constant_speed_2d_boundary_particles_force_coefficient
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wedge_entry_analysis.py ${wedge_bp_dir}
+          --interface boundary_particles --check-force)
+add_test(NAME coupled_wedge_constant_speed_2d_boundary_particles_half_width_error
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/wedge_entry_analysis.py ${wedge_bp_dir}
+          --interface boundary_particles --max-half-width-error 0.10)
+set_tests_properties(coupled_wedge_constant_speed_2d_boundary_particles_force_coefficient
+  coupled_wedge_constant_speed_2d_boundary_particles_half_width_error
+  PROPERTIES LABELS validation TIMEOUT 120 FIXTURES_REQUIRED wedge_constant_speed_2d_boundary_particles)
+set_tests_properties(coupled_wedge_constant_speed_2d_boundary_particles_half_width_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "half_width_error [0-9.]+ over [0-9]+ frames \\(tolerance 0.1\\): FAIL")
+
 # Issue 12: plate_hydrostatic_3d/relaxed.yaml, a 1 m water column on a clamped square aluminium shell plate
 # after a 0.3 s coupled relaxation (~3-4 min on the shared 2 cores: validation_long). Centre deflection within
 # 5 % of 0.00126 q a^4 / D = 2.635e-4 m (met: +2.3 %); the water's vertical force on the plate within 1 % of
