@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -16,6 +17,7 @@
 #include "wavestrike/common/restart_file.hpp"
 #include "wavestrike/common/run_output.hpp"
 #include "wavestrike/common/sim_clock.hpp"
+#include "wavestrike/coupling/mpi/access.hpp"
 #include "wavestrike/coupling/participant.hpp"
 #include "wavestrike/sph/crossing.hpp"
 #include "wavestrike/sph/particle_frame.hpp"
@@ -24,6 +26,7 @@
 #include "wavestrike/sph/simulation.hpp"
 #include "wavestrike/sph/solver.hpp"
 #include "wavestrike/sph/thread_tuner.hpp"
+#include "rank_link_mpi.hpp"
 
 namespace wavestrike::sph {
 
@@ -37,27 +40,101 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   const auto& setup = part.setup();
   if (setup.dim != D) part.abort(c.file + ": the case is " + std::to_string(D) + "D but the structure is " +
                                  std::to_string(setup.dim) + "D");
-  if (part.size() > 1)  // issue 15: only fluid-only runs are decomposed (distributed_run.cpp)
-    part.abort(c.file + ": the coupled interface (structure:) is not decomposed over MPI ranks yet; run with "
-               "--sph-ranks 1 (this job has " + std::to_string(part.size()) + " SPH ranks)");
-  const bool root = part.rank() == 0;  // the SPH program is shared-memory parallel: rank 0 holds the fluid
-  // The simulation (solver, probes, history, fields, restarts, summary) lives on rank 0 only.
+  // Several SPH ranks (issue 15): the fluid is decomposed in slabs (decomposition.hpp) over the SPH group's
+  // own communicator. The coupler talks to rank 0; the client broadcasts the nodes to every rank, each rank
+  // computes the interface terms of its owned particles, and the solver gathers them to rank 0, which sums
+  // each node's force in the global particle order (Solver::set_interface_nodes): the forces sent are
+  // bitwise those of one process. Rank 0 holds the Simulation (history, fields, restarts, summary) over a
+  // mirror solver that takes the gathered state at output times, as the fluid-only loop does.
+  const bool root = part.rank() == 0;
+  std::optional<MpiRankLink> link;
+  if (part.size() > 1) link.emplace(coupling::application_comm(part));
+  const bool decomposed = link.has_value();
+  if (decomposed && c.contact.enabled && c.contact.scale_with_pressure && c.interface_model == InterfaceModel::contact_potential)
+    part.abort(c.file + ": contact.scaling 'pressure' is not decomposed over MPI ranks yet (its filtered pressure "
+               "does not travel with the particles); run with --sph-ranks 1 or contact.scaling 'constant'");
   std::optional<Simulation<D>> sim;
+  std::optional<Solver<D>> local;  // decomposed: this rank's slab (every rank)
+  double total_particles = 0;      // decomposed: of the whole set, for particle_steps_per_s
   try {
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    std::optional<Solver<D>> solver;  // the one process's solver, or rank 0's mirror
+    if (decomposed) {
+      if (opt.restart) {
+        RestartState<D> st = read_restart_state<D>(c, *opt.restart);
+        total_particles = static_cast<double>(st.particles.size());
+        local.emplace(c, std::move(st.particles), /*restored=*/true, &*link);
+        local->mutable_clock().set(st.ticks, st.step);
+        local->set_initial_dt(st.initial_dt);
+        local->set_previous_dt(st.dt_prev);
+        if (root) solver.emplace(read_restart<D>(c, *opt.restart));
+      } else {
+        ParticleSet<D> all = build_particles<D>(c);
+        total_particles = static_cast<double>(all.size());
+        ParticleSet<D> whole;
+        if (root) whole = all;
+        local.emplace(c, std::move(all), /*restored=*/false, &*link);
+        if (root) solver.emplace(c, std::move(whole));
+      }
+    } else if (opt.restart) {
+      solver.emplace(read_restart<D>(c, *opt.restart));
+    } else {
+      solver.emplace(c, build_particles<D>(c));
+    }
     if (root) {
-      if (opt.threads > 0) omp_set_num_threads(opt.threads);
-      std::optional<Solver<D>> solver;
-      if (opt.restart)
-        solver.emplace(read_restart<D>(c, *opt.restart));
-      else
-        solver.emplace(c, build_particles<D>(c));
       common::make_output_dir(opt.out_dir);
+      std::filesystem::remove(opt.out_dir + "/failed_state.h5");
       sim.emplace(c, std::move(*solver), opt.out_dir, opt.restart);
     }
   } catch (const std::exception& e) {
-    part.abort(std::string("SPH set-up failed: ") + e.what());
+    part.abort(std::string("SPH set-up failed") + (decomposed ? fmt::format(" on rank {}", part.rank()) : "") + ": " +
+               e.what());
   }
-  Solver<D>* solver = root ? &sim->solver() : nullptr;
+  // The solver that steps (every rank), and rank 0's whole state.
+  Solver<D>* solver = decomposed ? &*local : &sim->solver();
+  if (decomposed && root) {
+    std::string bounds;
+    for (int b : local->split().bounds) bounds += (bounds.empty() ? "" : ", ") + std::to_string(b);
+    spdlog::info("the fluid over {} SPH ranks x {} threads: slabs of the cell grid along axis {} at layers [{}]",
+                 part.size(), omp_get_max_threads(), local->split().axis, bounds);
+  }
+  // Decomposed: the whole state on rank 0 (collective; every rank calls it at the same windows).
+  auto mirror_now = [&] {
+    if (!decomposed) return;
+    ParticleSet<D> g = local->gather_owned();
+    if (root) sim->solver().adopt_state(std::move(g), local->clock().ticks(), local->clock().step(), local->previous_dt());
+  };
+  // The other ranks wait for rank 0 to stop the job (part.abort: MPI_Abort of the whole job), in a
+  // broadcast that rank 0 never joins.
+  auto wait_for_abort = [&]() {
+    link->broadcast_from_root(0);
+    std::exit(common::kExitRunFailed);
+  };
+  // A failure of the solver: one process, or every rank at the same step (Solver's collective check):
+  // the state of the failed step in failed_state.h5 (gathered), and the failing rank's reason. A failure
+  // that one rank finds alone (a particle that left the domain or crossed two slabs, before the step's
+  // exchange) stops the job from that rank with its reason; no state is gathered then.
+  auto fail_alone = [&](const SphFailure& f) {
+    part.abort(fmt::format("t = {:.6g} s: {}{}{}", f.t, f.what(),
+                           f.particle >= 0 ? fmt::format(" (particle {} at {})", f.particle, f.where) : "",
+                           decomposed ? fmt::format(" (SPH rank {}; the last good state is {}/restart.h5)", part.rank(), opt.out_dir) : ""));
+  };
+  auto fail = [&](const SphFailure& f) {
+    if (decomposed && !f.collective) fail_alone(f);
+    std::string reason = f.elsewhere ? std::string() :
+        fmt::format("t = {:.6g} s: {}{}", f.t, f.what(), f.particle >= 0 ? fmt::format(" (particle {} at {})", f.particle, f.where) : "");
+    if (decomposed) {
+      std::vector<char> mine(reason.begin(), reason.end()), all;
+      if (!mine.empty()) mine.push_back('\n');
+      link->gather_to_root(mine, all);
+      mirror_now();
+      if (!root) wait_for_abort();
+      std::string first(all.begin(), all.end());
+      reason = first.substr(0, first.find('\n'));
+    }
+    sim->write_restart("failed");
+    part.abort(reason + " (" + opt.out_dir + "/failed_state.h5: the state of the failed step)");
+  };
 
   const std::size_t nn = part.node_count();
   InterfaceNodes<D> nodes;
@@ -69,12 +146,16 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   for (std::size_t i = 0; i < nn; ++i) nodes.volume[i] = setup.node_areas[i] * c.contact.dp_avg;
   // Particles through the structure (crossing.hpp): each window is checked when the nodes of its end
   // arrive, at the start of the next; the last one against the nodes of its start (none come after it).
+  // Decomposed: every rank tests its owned particles; the counts are summed and the crossing of the
+  // lowest particle id is taken over the ranks (the same as one process's).
   CrossingMonitor<D> crossing;
   try {
-    if (root) crossing = CrossingMonitor<D>(setup.facets);
+    crossing = CrossingMonitor<D>(setup.facets);
   } catch (const std::exception& e) {
     part.abort(std::string("SPH set-up failed: ") + e.what());
   }
+  std::int64_t crossings_total = 0, crossings_openings = 0;
+  std::optional<StructureCrossing<D>> crossing_first, crossing_last;
   if (root && !crossing.active())
     spdlog::info("the structure sent no interface facets: particles through the structure are not counted");
   // Failed (eroded) facets leave the interface (issue 12): a node's contact volume is its tributary area's
@@ -86,7 +167,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   double first_failure_t = -1;
   auto apply_facet_mask = [&](const std::vector<std::uint8_t>& active, double t) {
     if (active.empty() && failed_facets == 0) return;  // every facet stands, as before
-    if (root) crossing.set_active(active);
+    crossing.set_active(active);
     const int nv = CrossingMonitor<D>::kFacetVertices;
     std::fill(standing_at_node.begin(), standing_at_node.end(), 0);
     std::size_t failed = 0;
@@ -105,14 +186,50 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
       if (facets_at_node[i] > 0)
         nodes.volume[i] = setup.node_areas[i] * c.contact.dp_avg * standing_at_node[i] / facets_at_node[i];
   };
+  // The window's crossings over all ranks (collective where decomposed): count; crossing_last is set.
+  auto end_crossing_window = [&](const std::vector<Vec<D>>& nodes_now) -> std::int64_t {
+    const std::int64_t openings_before = crossing.through_openings();
+    std::int64_t n = static_cast<std::int64_t>(
+        crossing.end_window(solver->particles(), nodes_now, decomposed ? &solver->owned_mask() : nullptr));
+    std::int64_t openings = crossing.through_openings() - openings_before;
+    std::optional<StructureCrossing<D>> last = n > 0 ? crossing.last() : std::nullopt;
+    if (decomposed) {
+      // Counts below 2^53: exact as doubles. The lowest particle id wins, as in one process's threads.
+      const auto ns = link->all_gather(static_cast<double>(n)), os = link->all_gather(static_cast<double>(openings));
+      n = 0;
+      openings = 0;
+      for (int r = 0; r < link->size(); ++r) {
+        n += static_cast<std::int64_t>(ns[r]);
+        openings += static_cast<std::int64_t>(os[r]);
+      }
+      if (n > 0) {
+        const auto ids = link->all_gather(last ? static_cast<double>(last->particle) : 1e300);
+        const int winner = static_cast<int>(std::min_element(ids.begin(), ids.end()) - ids.begin());
+        StructureCrossing<D> x;
+        auto from_winner = [&](double v) { return link->all_gather(v)[winner]; };
+        x.particle = static_cast<std::int64_t>(ids[winner]);
+        x.facet = static_cast<int>(from_winner(last ? last->facet : 0));
+        for (int d = 0; d < D; ++d) x.where[d] = from_winner(last ? last->where[d] : 0.0);
+        x.tau = from_winner(last ? last->tau : 0.0);
+        last = x;
+      }
+    }
+    crossings_total += n;
+    crossings_openings += openings;
+    if (n > 0) {
+      crossing_last = last;
+      if (!crossing_first) crossing_first = last;
+    }
+    return n;
+  };
   bool spacing_checked = false;
   double max_facet_edge = 0;
   double crossing_t0 = 0, crossing_dt = 0;
   std::int64_t crossing_window = 0, crossing_windows_warned = 0;
   auto check_crossings = [&](const std::vector<Vec<D>>& nodes_now) {
-    const std::size_t n = crossing.end_window(solver->particles(), nodes_now);
+    const std::int64_t n = end_crossing_window(nodes_now);
     if (n == 0) return;
-    const auto& x = *crossing.last();
+    const auto& x = *crossing_last;
     const std::int32_t* v = &crossing.facets()[static_cast<std::size_t>(x.facet) * CrossingMonitor<D>::kFacetVertices];
     std::string node_ids;
     for (int k = 0; k < CrossingMonitor<D>::kFacetVertices; ++k)
@@ -123,22 +240,23 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
         "t = {:.6g} s (window {}): fluid particle {} crossed the structure at ({}) m through the facet of FE nodes {} "
         "({} particle{} in this window, {} in the run)",
         crossing_t0 + x.tau * crossing_dt, crossing_window, x.particle, where, node_ids, n, n > 1 ? "s" : "",
-        crossing.total());
+        crossings_total);
     if (c.checks.structure_crossing_fatal) {
+      mirror_now();
+      if (!root) wait_for_abort();
       sim->write_restart("failed");
       const bool kept = std::filesystem::exists(opt.out_dir + "/restart.h5");
       part.abort(what + "; checks.structure_crossing is 'fatal' (" + opt.out_dir + "/failed_state.h5: the state after it" +
                  (kept ? "; " + opt.out_dir + "/restart.h5: the last good state written before it)" : "; no restart was written before it)"));
     }
-    if (crossing_windows_warned++ < 5)
-      spdlog::warn("{}{}", what, crossing_windows_warned == 5 ? "; further crossings are counted without a message" : "");
+    if (root && crossing_windows_warned < 5)
+      spdlog::warn("{}{}", what, crossing_windows_warned == 4 ? "; further crossings are counted without a message" : "");
+    ++crossing_windows_warned;
   };
-  if (root) {
-    solver->set_interface_nodes(&nodes);
-    if (c.contact.stiffness_from_gap())
-      spdlog::info("contact: K = {:.6g} Pa (n = {:g}, dp_avg = {:g} m) holds a particle {:g} dp from a flat wall at {:g} Pa",
-                   c.contact.stiffness, c.contact.exponent, c.contact.dp_avg, c.contact.gap, c.contact.design_pressure);
-  }
+  solver->set_interface_nodes(&nodes);
+  if (root && c.contact.stiffness_from_gap())
+    spdlog::info("contact: K = {:.6g} Pa (n = {:g}, dp_avg = {:g} m) holds a particle {:g} dp from a flat wall at {:g} Pa",
+                 c.contact.stiffness, c.contact.exponent, c.contact.dp_avg, c.contact.gap, c.contact.design_pressure);
 
   // history.csv: the shared columns of the Simulation (t, kinetic_energy, ..., the probes), then the
   // coupled run's own. Probes sample the transient only (the clock restarts at 0 after the relaxation):
@@ -159,17 +277,21 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
 
   ThreadTuner tuner(omp_get_max_threads(), opt.threads_min > 0 ? opt.threads_min : omp_get_max_threads());
   Phase phase = setup.relaxation_ticks > 0 && !opt.restart ? Phase::relaxation : Phase::transient;
-  if (root && phase == Phase::relaxation) solver->set_damping(c.relaxation.damping);
-  if (root && opt.restart && setup.relaxation_ticks == 0) {
+  if (phase == Phase::relaxation) solver->set_damping(c.relaxation.damping);
+  if (opt.restart && setup.relaxation_ticks == 0) {
     solver->set_interface_nodes(nullptr);  // the nodes arrive with the first window: no contact before
-    if (common::RestartData::read(*opt.restart).text("phase") == "relaxed")
-      solver->reset_after_relaxation();  // what the uninterrupted job does when its relaxation ends
-    else
-      // A resumed transient: the stored accelerations hold the contact of the nodes of the last window's
-      // start, which update_contact() cannot take out (it knows only what it added itself), and the cell
-      // list is not built. Computing the rates again from the restored state gives the same fluid rates
-      // (the particles are stored in cell order, so the sort keeps it) with the contact bookkeeping.
-      solver->refresh_rates();
+    try {
+      if (common::RestartData::read(*opt.restart).text("phase") == "relaxed")
+        solver->reset_after_relaxation();  // what the uninterrupted job does when its relaxation ends
+      else
+        // A resumed transient: the stored accelerations hold the contact of the nodes of the last window's
+        // start, which update_contact() cannot take out (it knows only what it added itself), and the cell
+        // list is not built. Computing the rates again from the restored state gives the same fluid rates
+        // (the particles are stored in cell order, so the sort keeps it) with the contact bookkeeping.
+        solver->refresh_rates();
+    } catch (const SphFailure& f) {
+      fail(f);
+    }
     solver->set_interface_nodes(&nodes);
   }
   double work_previous = 0, work_total = 0;
@@ -218,21 +340,33 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     row[1] = total[0];
     row[2] = total[1];
     row[3] = D == 3 ? total[D - 1] : 0.0;
-    row[8] = static_cast<double>(crossing.total());  // through the row's window: checked before the row is written
-    row[9] = static_cast<double>(crossing.through_openings());
+    row[8] = static_cast<double>(crossings_total);  // through the row's window: checked before the row is written
+    row[9] = static_cast<double>(crossings_openings);
     sim->write_history_row(pending.shared, std::vector<double>(row.begin(), row.end()));
   };
+  // Decomposed: the probes sample rank 0's mirror at the first window end at or after their due time
+  // (as Simulation::step does in one process); rank 0 tells every rank the next due time.
+  bool probe_every_step = false;
+  for (const auto& p : c.probes) probe_every_step = probe_every_step || p.every_step;
+  std::int64_t probe_due = std::numeric_limits<std::int64_t>::max();
+  bool transient_begun = false;
+  long long windows_stepped = 0;
+  double step_cpu = 0;
   while (auto st = part.receive_interface()) {
     if (st->phase != phase) {  // relaxation ended: the fluid starts the transient at rest, at t = 0
       phase = st->phase;
-      if (root) solver->reset_after_relaxation();
+      try {
+        solver->reset_after_relaxation();
+      } catch (const SphFailure& f) {
+        fail(f);
+      }
       tuner.remeasure();
     }
-    if (root) {
+    {
       const bool was_tuning = tuner.tuning();
       const int threads = tuner.on_window(common::wall_seconds());
       if (threads != omp_get_max_threads()) omp_set_num_threads(threads);
-      if (was_tuning && !tuner.tuning()) {
+      if (root && was_tuning && !tuner.tuning()) {
         std::string timed;
         for (auto it = tuner.trials().end() - std::min<std::ptrdiff_t>(tuner.trials().size(), 2); it != tuner.trials().end(); ++it)
           timed += fmt::format("{}{} threads {:.3g} ms/window", timed.empty() ? "" : ", ", it->threads,
@@ -241,60 +375,58 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
       }
     }
     std::fill(forces.begin(), forces.end(), 0.0);
-    double dt_sph = 1e30;
-    if (root) {
-      if (st->t_ticks != solver->clock().ticks())
-        part.abort("window " + std::to_string(st->window) + ": the coupler's time " + std::to_string(st->t_ticks) +
-                   " ticks differs from the SPH time " + std::to_string(solver->clock().ticks()) + " ticks");
-      for (std::size_t j = 0; j < nn; ++j)
-        for (int d = 0; d < D; ++d) {
-          nodes.x[j][d] = st->positions[j * D + d];
-          nodes.v[j][d] = st->velocities[j * D + d];
+    if (st->t_ticks != solver->clock().ticks())
+      part.abort("window " + std::to_string(st->window) + ": the coupler's time " + std::to_string(st->t_ticks) +
+                 " ticks differs from the SPH time " + std::to_string(solver->clock().ticks()) + " ticks");
+    for (std::size_t j = 0; j < nn; ++j)
+      for (int d = 0; d < D; ++d) {
+        nodes.x[j][d] = st->positions[j * D + d];
+        nodes.v[j][d] = st->velocities[j * D + d];
+      }
+    try {
+      apply_facet_mask(st->facet_active, st->t());
+    } catch (const std::exception& e) {
+      part.abort(fmt::format("window {}: {}", st->window, e.what()));
+    }
+    if (crossing.window_open()) check_crossings(nodes.x);
+    if (root && !spacing_checked && crossing.active()) {
+      // Interface spacing (issue 12): the contact potential acts from the nodes only, so a facet edge longer
+      // than the particle spacing leaves room for a particle to pass between its nodes (2D beams and 3D shells
+      // alike; the paper's and this project's cases use dp/2).
+      spacing_checked = true;
+      const int nv = CrossingMonitor<D>::kFacetVertices;
+      for (std::size_t f = 0; f < crossing.facet_count(); ++f)
+        for (int k = 0; k < nv; ++k) {
+          const auto a = crossing.facets()[f * nv + k], b = crossing.facets()[f * nv + (k + 1) % nv];
+          max_facet_edge = std::max(max_facet_edge, static_cast<double>((nodes.x[a] - nodes.x[b]).norm()));
         }
-      try {
-        apply_facet_mask(st->facet_active, st->t());
-      } catch (const std::exception& e) {
-        part.abort(fmt::format("window {}: {}", st->window, e.what()));
-      }
-      if (crossing.window_open()) check_crossings(nodes.x);
-      if (!spacing_checked && crossing.active()) {
-        // Interface spacing (issue 12): the contact potential acts from the nodes only, so a facet edge longer
-        // than the particle spacing leaves room for a particle to pass between its nodes (2D beams and 3D shells
-        // alike; the paper's and this project's cases use dp/2).
-        spacing_checked = true;
-        const int nv = CrossingMonitor<D>::kFacetVertices;
-        for (std::size_t f = 0; f < crossing.facet_count(); ++f)
-          for (int k = 0; k < nv; ++k) {
-            const auto a = crossing.facets()[f * nv + k], b = crossing.facets()[f * nv + (k + 1) % nv];
-            max_facet_edge = std::max(max_facet_edge, static_cast<double>((nodes.x[a] - nodes.x[b]).norm()));
-          }
-        if (max_facet_edge > c.dp * (1 + 1e-9))
-          spdlog::warn("the interface mesh is too coarse for the particles: facet edges up to {:.4g} m = {:.3g} dp "
-                       "(dp = {:g} m): a particle fits between the nodes, where the contact does not hold it; use a "
-                       "node spacing of at most dp (dp/2 recommended)",
-                       max_facet_edge, max_facet_edge / c.dp, c.dp);
-      }
-      try {
-        solver->update_contact();
-      } catch (const SphFailure& f) {
-        part.abort(fmt::format("t = {:.6g} s: {} (particle {} at {})", f.t, f.what(), f.particle, f.where));
-      }
-      sent_total.setZero();
-      for (std::size_t j = 0; j < nn; ++j) {
-        for (int d = 0; d < D; ++d) forces[j * D + d] = nodes.force[j][d];
-        sent_total += nodes.force[j];
-      }
-      if (pending_row) write_row(*pending_row, sent_total);
-      pending_row.reset();
-      dt_sph = solver->stable_time_step();
+      if (max_facet_edge > c.dp * (1 + 1e-9))
+        spdlog::warn("the interface mesh is too coarse for the particles: facet edges up to {:.4g} m = {:.3g} dp "
+                     "(dp = {:g} m): a particle fits between the nodes, where the contact does not hold it; use a "
+                     "node spacing of at most dp (dp/2 recommended)",
+                     max_facet_edge, max_facet_edge / c.dp, c.dp);
     }
-    if (root && phase == Phase::transient && !sim->in_transient()) sim->begin_transient();
+    try {
+      solver->update_contact();  // decomposed: the node forces on rank 0, zero on the others
+    } catch (const SphFailure& f) {
+      fail(f);
+    }
+    sent_total.setZero();
+    for (std::size_t j = 0; j < nn; ++j) {
+      for (int d = 0; d < D; ++d) forces[j * D + d] = nodes.force[j][d];
+      sent_total += nodes.force[j];
+    }
+    if (root && pending_row) write_row(*pending_row, sent_total);
+    pending_row.reset();
+    const double dt_sph = solver->stable_time_step();  // the same on every rank (a maximum over them)
+    if (phase == Phase::transient && !transient_begun) {
+      transient_begun = true;
+      mirror_now();
+      if (root && !sim->in_transient()) sim->begin_transient();
+      if (decomposed) probe_due = link->broadcast_from_root(root ? sim->probes()->next_due_ticks() : 0);
+    }
     const coupling::Window w = part.send_forces(forces, dt_sph, work_previous);
-    if (!root) {
-      work_previous = 0;
-      continue;
-    }
-    work_previous = solver->contact_work(w.dt());
+    work_previous = solver->contact_work(w.dt());  // decomposed: on rank 0, 0 on the others
     work_total += work_previous;
     // One window is one SPH step. The coupler owns the schedule: a probe samples at the first window end
     // at or after its due time (Simulation::step).
@@ -303,34 +435,55 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     crossing_window = w.index;
     crossing.begin_window(solver->particles(), nodes.x);
     try {
-      sim->step(w.dt_ticks);
+      if (decomposed) {
+        const double c0 = cpu_seconds();
+        try {
+          local->step(w.dt_ticks);
+        } catch (const SphFailure& f) {
+          if (!f.collective) fail_alone(f);  // thrown by one rank before the step's collective check
+          throw;
+        }
+        step_cpu += cpu_seconds() - c0;
+        ++windows_stepped;
+        if (root) sim->count_steps(1, total_particles + static_cast<double>(local->boundary_particle_count()));
+        const bool probe = transient_begun && (probe_every_step || local->clock().ticks() >= probe_due);
+        if (w.write_output || w.write_restart || w.ends_run || w.ends_phase || probe) mirror_now();
+        if (probe) {
+          if (root) sim->probes()->sample(sim->solver());
+          probe_due = link->broadcast_from_root(root ? sim->probes()->next_due_ticks() : 0);
+        }
+      } else {
+        sim->step(w.dt_ticks);
+      }
     } catch (const SphFailure& f) {
-      sim->write_restart("failed");
-      part.abort(fmt::format("t = {:.6g} s: {} (particle {} at {})", f.t, f.what(), f.particle, f.where));
+      fail(f);
     }
-    if (w.write_output) sim->write_fields();
-    if (w.write_restart && phase == Phase::relaxation) {
-      sim->write_restart("relaxed");  // relaxed.h5 and restart.h5
-    } else if (w.write_restart) {  // periodic, in the transient: a resumable state (wavestrike run --resume)
-      sim->write_restart("transient");
+    if (root) {
+      if (w.write_output) sim->write_fields();
+      if (w.write_restart && phase == Phase::relaxation) {
+        sim->write_restart("relaxed");  // relaxed.h5 and restart.h5
+      } else if (w.write_restart) {  // periodic, in the transient: a resumable state (wavestrike run --resume)
+        sim->write_restart("transient");
+      }
+      if (w.ends_run) sim->write_restart("transient");
     }
-    if (w.ends_run) sim->write_restart("transient");
     if (!(w.write_output || w.ends_phase || w.ends_run)) continue;  // history rows at output times
+    std::optional<typename Solver<D>::ContactGapStatistics> gap;
+    if (report_gap) gap = solver->contact_gap_statistics();  // decomposed: collective, the result on rank 0
+    if (!root) continue;
     Vec<D> momentum = Vec<D>::Zero();
-    const auto& pp = solver->particles();
+    const auto& pp = sim->solver().particles();
     for (std::size_t i = 0; i < pp.size(); ++i)
       if (pp.is_fluid(i)) momentum += pp.mass[i] * pp.v[i];
-    if (report_gap) {
-      const auto g = solver->contact_gap_statistics();
-      if (g.particles > 0) {
-        GapRange& r = gap_range[phase == Phase::relaxation ? 0 : 1];
-        ++r.samples;
-        r.p05_min = std::min<double>(r.p05_min, g.p05);
-        r.p95_max = std::max<double>(r.p95_max, g.p95);
-        r.median_sum += g.median;
-        r.min = std::min<double>(r.min, g.min);
-        r.max = std::max<double>(r.max, g.max);
-      }
+    if (gap && gap->particles > 0) {
+      const auto& g = *gap;
+      GapRange& r = gap_range[phase == Phase::relaxation ? 0 : 1];
+      ++r.samples;
+      r.p05_min = std::min<double>(r.p05_min, g.p05);
+      r.p95_max = std::max<double>(r.p95_max, g.p95);
+      r.median_sum += g.median;
+      r.min = std::min<double>(r.min, g.min);
+      r.max = std::max<double>(r.max, g.max);
     }
     pending_row = PendingRow{sim->history_values(),
                              {phase == Phase::relaxation ? 0.0 : 1.0, 0.0, 0.0, 0.0, work_total, momentum[0],
@@ -339,14 +492,50 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
   }
   bool render = false;
   // The last window: no nodes come after the end; checked against the nodes of its start.
-  if (root && crossing.window_open()) check_crossings(nodes.x);
+  if (crossing.window_open()) check_crossings(nodes.x);
   // The last row: no nodes come after the end, so it takes the force of the last window's start.
   if (root && pending_row) write_row(*pending_row, sent_total);
+  // Decomposed: per rank, the load and the time in the halo exchange and the interface gathers.
+  nlohmann::json decomposition;
+  if (decomposed) {
+    const auto owned = link->all_gather(static_cast<double>(local->owned_fluid_count()));
+    const auto held = link->all_gather(static_cast<double>(local->particles().size()));
+    const auto step_s = link->all_gather(local->step_seconds());
+    const auto exch_s = link->all_gather(local->exchange_seconds());
+    const auto iface_s = link->all_gather(local->interface_seconds());
+    const auto iface_n = link->all_gather(static_cast<double>(local->interface_terms_sent()));
+    const auto migrated = link->all_gather(static_cast<double>(local->migrated()));
+    const auto ghosts = link->all_gather(static_cast<double>(local->ghosts_sent()));
+    const auto neighbour_s = link->all_gather(link->neighbour_seconds());
+    const auto allreduce_s = link->all_gather(link->allreduce_seconds());
+    const auto step_cpu_s = link->all_gather(step_cpu);
+    const auto mpi_cpu_s = link->all_gather(link->mpi_cpu_seconds());
+    nlohmann::json ranks = nlohmann::json::array();
+    const SlabSplit& split = local->split();
+    for (int r = 0; r < link->size(); ++r)
+      ranks.push_back({{"rank", r},
+                       {"slab_layers", {split.bounds[r], split.bounds[r + 1]}},
+                       {"owned_fluid", owned[r]},
+                       {"held_particles", held[r]},
+                       {"step_s", step_s[r]},
+                       {"exchange_s", exch_s[r]},
+                       {"interface_gather_s", iface_s[r]},
+                       {"interface_terms_sent", iface_n[r]},
+                       {"neighbour_messages_s", neighbour_s[r]},
+                       {"allreduce_s", allreduce_s[r]},
+                       {"migrated", migrated[r]},
+                       {"ghosts_sent", ghosts[r]},
+                       {"step_cpu_s", step_cpu_s[r]},
+                       {"mpi_cpu_s", mpi_cpu_s[r]}});
+    decomposition = {{"ranks", link->size()}, {"threads_per_rank", omp_get_max_threads()}, {"axis", split.axis},
+                     {"halo_layers", SlabSplit::kHaloLayers}, {"windows", windows_stepped}, {"per_rank", ranks}};
+  }
   if (root) {
     // The shared keys (Simulation::summary, with the probe and case-analysis metrics), then the coupled
     // run's own.
     nlohmann::json s = sim->summary("ok");
     s["coupled"] = true;
+    if (decomposed) s["decomposition"] = decomposition;
     if (!tuner.trials().empty()) {
       nlohmann::json trials = nlohmann::json::array();
       for (const auto& t : tuner.trials())
@@ -378,14 +567,14 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     }
     if (crossing.active()) {
       // Issue 12: no particle may pass through a structure (0 is the reference, exactly).
-      const auto n = crossing.total();
+      const auto n = crossings_total;
       s["metrics"]["particles_through_structure"] = {
           {"value", n}, {"reference", 0}, {"tolerance", 0}, {"pass", n == 0}, {"unit", "particles"},
           {"note", "fluid particles whose path crossed an interface facet (continuous segment/triangle test per window)"}};
       s["metrics_pass"] = s.value("metrics_pass", true) && n == 0;
       nlohmann::json first = nullptr;
-      if (crossing.first()) {
-        const auto& f = *crossing.first();
+      if (crossing_first) {
+        const auto& f = *crossing_first;
         first = {{"particle", f.particle}, {"facet", f.facet}, {"where", std::vector<double>(f.where.data(), f.where.data() + D)}};
       }
       s["interface_spacing"] = {{"max_facet_edge_m", max_facet_edge},
@@ -396,7 +585,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
                                  {"first", first},
                                  {"failed_facets", failed_facets},
                                  {"first_facet_failure_s", first_failure_t >= 0 ? nlohmann::json(first_failure_t) : nlohmann::json(nullptr)},
-                                 {"particles_through_openings", crossing.through_openings()}};
+                                 {"particles_through_openings", crossings_openings}};
     }
     if (relaxation_end) {
       nlohmann::json f = nlohmann::json::array();

@@ -52,13 +52,8 @@ std::string LaunchPlan::command_line() const {
 LaunchPlan plan_launch(const CouplingCase& c, const LaunchOptions& o) {
   if (o.sph_ranks < 1) throw std::invalid_argument("--sph-ranks must be >= 1");
   const bool real_sph = o.sph_program == LaunchOptions{}.sph_program;
-  // A fluid-only case is decomposed over the SPH ranks (issue 15, sph/distributed_run.cpp); the coupled
-  // interface is not yet (the ranks above 0 would sit idle).
-  if (o.sph_ranks > 1 && real_sph && c.coupled())
-    throw std::invalid_argument(fmt::format(
-        "--sph-ranks {}: the coupled interface of wavestrike-sph is not decomposed over MPI ranks yet (only "
-        "fluid-only cases are). Run with --sph-ranks 1 (the default): its threads use the machine's cores (--cores)",
-        o.sph_ranks));
+  // Fluid-only and coupled cases alike are decomposed over the SPH ranks (issue 15: sph/distributed_run.cpp,
+  // sph/coupled_run.cpp); the results do not depend on the rank count.
   LaunchPlan p;
   p.coupled = c.coupled();
   p.sph_ranks = o.sph_ranks;

@@ -130,7 +130,8 @@ void CrossingMonitor<D>::set_active(const std::vector<std::uint8_t>& active) {
 }
 
 template <int D>
-std::size_t CrossingMonitor<D>::end_window(const ParticleSet<D>& p, const std::vector<Vec<D>>& nodes_now) {
+std::size_t CrossingMonitor<D>::end_window(const ParticleSet<D>& p, const std::vector<Vec<D>>& nodes_now,
+                                           const std::vector<std::uint8_t>* counted) {
   if (!active() || !open_) return 0;
   open_ = false;
   if (nodes_now.size() != nodes_start_.size())
@@ -204,6 +205,7 @@ std::size_t CrossingMonitor<D>::end_window(const ParticleSet<D>& p, const std::v
     for (std::int64_t i = 0; i < n; ++i) {
       const auto id = static_cast<std::size_t>(p.id[i]);
       if (!p.is_fluid(i) || id >= x_start_.size() || !fluid_[id]) continue;
+      if (counted && !(*counted)[static_cast<std::size_t>(i)]) continue;
       const std::int64_t key = cell_key(p.x[i]);
       if (key < 0) continue;
       auto range = std::equal_range(bins_.begin(), bins_.end(), std::pair<std::int64_t, std::int32_t>(key, 0),

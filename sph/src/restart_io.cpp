@@ -1,5 +1,6 @@
 #include "wavestrike/sph/restart_io.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "wavestrike/common/restart_file.hpp"
@@ -28,8 +29,11 @@ void write_restart(const Solver<D>& s, const std::string& path, const std::strin
   common::RestartData r;
   // Boundary particles of the structure are not stored: they are rebuilt on the interface nodes with
   // the first window of the run that reads the file (a restart holds the case's own particles).
+  // (By their motion, not the solver's layout: rank 0's mirror of a decomposed run holds them without one.)
   ParticleSet<D> without_boundary;
-  if (s.boundary_particle_count() > 0) {
+  const auto& motion = s.particles().motion;
+  const bool has_boundary = std::find(motion.begin(), motion.end(), kInterfaceMotion) != motion.end();
+  if (has_boundary) {
     const auto& all = s.particles();
     for (std::size_t i = 0; i < all.size(); ++i) {
       if (all.motion[i] == kInterfaceMotion) continue;
@@ -50,7 +54,7 @@ void write_restart(const Solver<D>& s, const std::string& path, const std::strin
       without_boundary.id[k] = all.id[i];
     }
   }
-  const auto& p = s.boundary_particle_count() > 0 ? without_boundary : s.particles();
+  const auto& p = has_boundary ? without_boundary : s.particles();
   r.texts["program"] = "wavestrike-sph";
   r.texts["case"] = s.config().name;
   r.texts["phase"] = phase;

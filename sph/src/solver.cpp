@@ -304,6 +304,57 @@ void move_particle(ParticleSet<D>& p, std::size_t to, std::size_t from) {
 }
 }  // namespace
 
+namespace {
+// Sums of interface terms (decomposed coupled runs, issue 15): one compiled copy each (noinline), used by
+// one process and by rank 0 of a decomposed run alike, over terms stored in memory in the global order,
+// so that the two sum the same rounded values in the same order (no fused multiply-add differs).
+template <int D>
+[[gnu::noinline]] Vec<D> subtract_terms(const Vec<D>* f, std::size_t n) {
+  Vec<D> s = Vec<D>::Zero();
+  for (std::size_t k = 0; k < n; ++k) s -= f[k];
+  return s;
+}
+template <class Term>
+[[gnu::noinline]] auto add_term_forces(const Term* t, std::size_t n) {
+  decltype(t->f) s = decltype(t->f)::Zero();
+  for (std::size_t k = 0; k < n; ++k) s += t[k].f;
+  return s;
+}
+[[gnu::noinline]] double add_values(const double* w, std::size_t n) {
+  double s = 0;
+  for (std::size_t k = 0; k < n; ++k) s += w[k];
+  return s;
+}
+}  // namespace
+
+template <int D>
+std::vector<typename Solver<D>::InterfaceTerm> Solver<D>::gather_terms(const std::vector<InterfaceTerm>& mine) {
+  const double t0 = omp_get_wtime();
+  constexpr std::size_t rec = sizeof(std::uint32_t) + sizeof(std::uint64_t) + D * sizeof(double);
+  std::vector<char> buf(mine.size() * rec), all;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    char* at = buf.data() + k * rec;
+    std::memcpy(at, &mine[k].target, 4);
+    std::memcpy(at + 4, &mine[k].key, 8);
+    for (int d = 0; d < D; ++d) std::memcpy(at + 12 + 8 * d, &mine[k].f[d], 8);
+  }
+  link_->gather_to_root(buf, all);
+  interface_terms_sent_ += static_cast<long long>(mine.size());
+  std::vector<InterfaceTerm> out(all.size() / rec);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const char* at = all.data() + k * rec;
+    std::memcpy(&out[k].target, at, 4);
+    std::memcpy(&out[k].key, at + 4, 8);
+    for (int d = 0; d < D; ++d) std::memcpy(&out[k].f[d], at + 12 + 8 * d, 8);
+  }
+  // (target, key) is unique: each particle contributes once to each node / boundary particle.
+  std::sort(out.begin(), out.end(), [](const InterfaceTerm& a, const InterfaceTerm& b) {
+    return a.target != b.target ? a.target < b.target : a.key < b.key;
+  });
+  interface_s_ += omp_get_wtime() - t0;
+  return out;
+}
+
 template <int D>
 int Solver<D>::layer_of_cell(std::uint32_t cell) const {
   std::uint32_t stride = 1;
@@ -437,13 +488,18 @@ void Solver<D>::adopt_state(ParticleSet<D>&& p, std::int64_t ticks, std::int64_t
   clock_.set(ticks, step);
   dt_prev_ = dt_prev;
   sort_by_cell();  // the global order is sorted by cell already: the stable sort keeps it
-  check_state_and_update_dt();
+  try {
+    check_state_and_update_dt();
+  } catch (const SphFailure&) {
+    // The state of a failed step (gathered to write failed_state.h5): the ranks reported the failure.
+  }
 }
 
 template <int D>
 void Solver<D>::map_boundary_indices() {
   boundary_index_.resize(layout_.size());
-  for (std::size_t i = n_fluid_; i < p_.size(); ++i)
+  // Decomposed: the fluid count of this rank changes with the exchange (n_fluid_ is the start's).
+  for (std::size_t i = link_ ? 0 : n_fluid_; i < p_.size(); ++i)
     if (p_.motion[i] == kInterfaceMotion) boundary_index_[static_cast<std::size_t>(p_.id[i] - boundary_id0_)] = static_cast<std::uint32_t>(i);
 }
 
@@ -502,7 +558,9 @@ void Solver<D>::compute_rates() {
     contact_added_.clear();
     contact_r_.clear();
     if (!layout_.nodes.empty()) boundary_force_pass(k);
-    if (nodes_ && c_.contact.enabled && !boundary_model()) contact_pass(k);
+    // Decomposed: the node forces of a step's rates are not sent (update_contact() makes the sent
+    // ones): no gather here.
+    if (nodes_ && c_.contact.enabled && !boundary_model()) contact_pass(k, link_ == nullptr);
   });
 }
 
@@ -510,9 +568,12 @@ void Solver<D>::compute_rates() {
 // interface nodes cost little, and the sums stay independent of the thread count.
 template <int D>
 template <class K>
-void Solver<D>::contact_pass(const K& kernel) {
+void Solver<D>::contact_pass(const K& kernel, bool sum_forces) {
   InterfaceNodes<D>& nodes = *nodes_;
   nodes.force.assign(nodes.size(), Vec<D>::Zero());
+  contact_f_.clear();
+  contact_node_.clear();
+  const std::uint8_t* own = link_ ? owned_.data() : nullptr;  // decomposed: the owned particles' terms only
   const Real support2 = kernel.support() * kernel.support();
   const Real n = c_.contact.exponent;
   const Real w_ref = kernel.value(c_.contact.dp_avg);
@@ -522,9 +583,9 @@ void Solver<D>::contact_pass(const K& kernel) {
   for (std::size_t j = 0; j < nodes.size(); ++j) {
     const Vec<D> xj = nodes.x[j];
     if (!cells_.inside(xj)) continue;  // no fluid can be within 2h of a node outside the domain
-    Vec<D> fj = Vec<D>::Zero();
     for (const auto& [b, e] : cells_.neighbour_ranges(0, cells_.cell_of(xj)))
       for (std::uint32_t i = b; i < e; ++i) {
+        if (own && !own[i]) continue;
         const Vec<D> dx = p_.x[i] - xj;
         const Real r2 = dx.squaredNorm();
         if (r2 >= support2 || r2 <= 0) continue;
@@ -537,24 +598,80 @@ void Solver<D>::contact_pass(const K& kernel) {
         p_.a[i] += da;
         contact_added_.emplace_back(i, da);
         contact_r_.push_back(static_cast<Real>(r));
-        fj -= fi;
+        contact_f_.push_back(fi);
+        contact_node_.push_back(static_cast<std::uint32_t>(j));
       }
-    nodes.force[j] = fj;
+  }
+  if (sum_forces) sum_contact_forces();
+}
+
+// The force on each node: minus the sum of its entries' particle forces, in node order and, per node, in
+// the order of the particles (the neighbour ranges are increasing index ranges, so one process's entries
+// are in global order; a decomposed run sorts the gathered entries by the particles' order keys).
+template <int D>
+void Solver<D>::sum_contact_forces() {
+  InterfaceNodes<D>& nodes = *nodes_;
+  nodes.force.assign(nodes.size(), Vec<D>::Zero());
+  if (!link_) {
+    for (std::size_t k = 0; k < contact_f_.size();) {
+      std::size_t e = k;
+      while (e < contact_f_.size() && contact_node_[e] == contact_node_[k]) ++e;
+      nodes.force[contact_node_[k]] = subtract_terms<D>(contact_f_.data() + k, e - k);
+      k = e;
+    }
+    return;
+  }
+  std::vector<InterfaceTerm> mine(contact_f_.size());
+  for (std::size_t k = 0; k < mine.size(); ++k) mine[k] = {contact_node_[k], key_[contact_added_[k].first], contact_f_[k]};
+  const auto all = gather_terms(mine);
+  std::vector<Vec<D>> f(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) f[k] = all[k].f;
+  for (std::size_t k = 0; k < all.size();) {
+    std::size_t e = k;
+    while (e < all.size() && all[e].target == all[k].target) ++e;
+    nodes.force[all[k].target] = subtract_terms<D>(f.data() + k, e - k);
+    k = e;
   }
 }
 
 template <int D>
-double Solver<D>::contact_work(Real dt) const {
-  double w = 0;
-  for (const auto& [i, da] : contact_added_) w += p_.mass[i] * da.dot(dt * p_.v[i] + 0.5 * dt * dt * p_.a[i]);
-  return w;
+double Solver<D>::contact_work(Real dt) {
+  // Per entry, then summed in the entries' global order (node, particle): one process and rank 0 of a
+  // decomposed run add the same terms in the same order.
+  work_terms_.resize(contact_added_.size());
+  for (std::size_t k = 0; k < contact_added_.size(); ++k) {
+    const auto& [i, da] = contact_added_[k];
+    work_terms_[k] = p_.mass[i] * da.dot(dt * p_.v[i] + 0.5 * dt * dt * p_.a[i]);
+  }
+  if (!link_) return add_values(work_terms_.data(), work_terms_.size());
+  std::vector<InterfaceTerm> mine(work_terms_.size());
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    mine[k] = {contact_node_[k], key_[contact_added_[k].first], Vec<D>::Zero()};
+    mine[k].f[0] = work_terms_[k];
+  }
+  const auto all = gather_terms(mine);
+  std::vector<double> w(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) w[k] = all[k].f[0];
+  return add_values(w.data(), w.size());
 }
 
 template <int D>
-typename Solver<D>::ContactGapStatistics Solver<D>::contact_gap_statistics() const {
-  // Nearest node per particle: sort the pairs by particle, keep each particle's smallest distance.
-  std::vector<std::pair<std::uint32_t, Real>> pairs(contact_added_.size());
-  for (std::size_t k = 0; k < pairs.size(); ++k) pairs[k] = {contact_added_[k].first, contact_r_[k]};
+typename Solver<D>::ContactGapStatistics Solver<D>::contact_gap_statistics() {
+  // Nearest node per particle: sort the pairs by particle (its order key where decomposed: the pairs of
+  // every rank on rank 0), keep each particle's smallest distance.
+  std::vector<std::pair<std::uint64_t, Real>> pairs(contact_added_.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    pairs[k] = {link_ ? key_[contact_added_[k].first] : contact_added_[k].first, contact_r_[k]};
+  if (link_) {
+    std::vector<InterfaceTerm> mine(pairs.size());
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+      mine[k] = {0, pairs[k].first, Vec<D>::Zero()};
+      mine[k].f[0] = pairs[k].second;
+    }
+    const auto all = gather_terms(mine);
+    pairs.resize(all.size());
+    for (std::size_t k = 0; k < all.size(); ++k) pairs[k] = {all[k].key, all[k].f[0]};
+  }
   std::sort(pairs.begin(), pairs.end());
   std::vector<Real> gaps;
   for (std::size_t k = 0; k < pairs.size(); ++k)
@@ -589,7 +706,7 @@ void Solver<D>::update_contact() {
   for (const auto& [i, da] : contact_added_) p_.a[i] -= da;
   contact_added_.clear();
   contact_r_.clear();
-  if (nodes_ && c_.contact.enabled) with_kernel<D>(c_.kernel, h_, [&](const auto& k) { contact_pass(k); });
+  if (nodes_ && c_.contact.enabled) with_kernel<D>(c_.kernel, h_, [&](const auto& k) { contact_pass(k, true); });
   check_state_and_update_dt();
 }
 
@@ -612,6 +729,18 @@ void Solver<D>::update_boundary_particles() {
     const std::size_t n0 = p_.size();
     boundary_id0_ = 0;
     for (std::size_t i = 0; i < n0; ++i) boundary_id0_ = std::max(boundary_id0_, p_.id[i] + 1);
+    if (link_) {
+      // Decomposed: every rank holds every boundary particle (as the moving walls); the ids follow the
+      // whole set's, and the order keys follow every key (one process appends them: within a cell they
+      // come after its other walls, in layout order).
+      double id0 = static_cast<double>(boundary_id0_);
+      link_->max_all(&id0, 1);
+      boundary_id0_ = static_cast<std::int64_t>(id0);
+      const std::uint64_t after_all = static_cast<std::uint64_t>(CellList<D>::kBlocks) * cells_.cells() << 24;
+      key_.resize(n0 + layout_.size());
+      owned_.resize(n0 + layout_.size(), 0);
+      for (std::size_t k = 0; k < layout_.size(); ++k) key_[n0 + k] = after_all + k;
+    }
     p_.resize(n0 + layout_.size());
     boundary_v_last_.assign(layout_.size(), Vec<D>::Zero());
     body_force_.assign(layout_.size(), Vec<D>::Zero());
@@ -812,8 +941,17 @@ void Solver<D>::boundary_force_pass(const K& kernel) {
   const physics::ArtificialViscosity visc{c_.alpha * h_ * c_.c0 * c_.wall_viscosity, 0.01 * h_ * h_};
   const std::size_t nb = layout_.size();
   body_force_.resize(nb);
+  // The pair forces are stored as terms and summed by add_term_forces, per boundary particle in the
+  // fluid particles' order: in one process the neighbour list's (increasing index ranges), decomposed
+  // the owned particles' terms of every rank gathered on rank 0 and sorted by their order keys.
+  const std::uint8_t* own = link_ ? owned_.data() : nullptr;
+  boundary_terms_.resize(static_cast<std::size_t>(execution::max_slots()));
+  for (auto& t : boundary_terms_) t.clear();
   execution::particle_for(execution::openmp_static, nb, [&](std::size_t k) WAVESTRIKE_PARTICLE_BODY {
     std::vector<std::uint32_t>& buf = neighbours_.slot(execution::thread_slot());
+    std::vector<InterfaceTerm>& terms = boundary_terms_[static_cast<std::size_t>(execution::thread_slot())];
+    const std::size_t first_term = own ? terms.size() : 0;
+    if (!own) terms.clear();
     const std::uint32_t j = boundary_index_[k];
     Real xj[D], vj[D];
     Vec<D> x;
@@ -826,9 +964,9 @@ void Solver<D>::boundary_force_pass(const K& kernel) {
     const std::size_t cnt = gather_neighbours<D>(ranges, X, xj, j, support2, buf);
     const std::uint32_t* nb_i = buf.data();
     const Real rhoj = rho[j], prj = pr2[j], mj = mass[j];
-    Real fx = 0, fy = 0, fz = 0;
     for (std::size_t q = 0; q < cnt; ++q) {
       const std::uint32_t i = nb_i[q];
+      if (own && !own[i]) continue;
       Real dx[D], r2 = 0, vr = 0;
       for (int d = 0; d < D; ++d) {
         dx[d] = X[d][i] - xj[d];  // x_i - x_j, as in the fluid pass
@@ -837,16 +975,23 @@ void Solver<D>::boundary_force_pass(const K& kernel) {
       }
       const Real f = kernel.grad_factor_in_support(std::sqrt(r2));
       const Real coef = physics::momentum(mass[i] * mj, pr2[i], prj, visc(vr, rho[i], rhoj, r2), f);
-      fx += coef * dx[0];
-      fy += coef * dx[1];
-      if constexpr (D == 3) fz += coef * dx[D - 1];
+      InterfaceTerm t{static_cast<std::uint32_t>(k), own ? key_[i] : i, Vec<D>::Zero()};
+      for (int d = 0; d < D; ++d) t.f[d] = coef * dx[d];
+      terms.push_back(t);
     }
-    Vec<D> fj;
-    fj[0] = fx;
-    fj[1] = fy;
-    if constexpr (D == 3) fj[D - 1] = fz;
-    body_force_[k] = fj;
+    if (!own) body_force_[k] = add_term_forces(terms.data() + first_term, terms.size() - first_term);
   });
+  if (!own) return;
+  std::vector<InterfaceTerm> mine;
+  for (const auto& t : boundary_terms_) mine.insert(mine.end(), t.begin(), t.end());
+  const auto all = gather_terms(mine);
+  std::fill(body_force_.begin(), body_force_.end(), Vec<D>::Zero());  // rank 0 only holds the sums
+  for (std::size_t k = 0; k < all.size();) {
+    std::size_t e = k;
+    while (e < all.size() && all[e].target == all[k].target) ++e;
+    body_force_[all[k].target] = add_term_forces(all.data() + k, e - k);
+    k = e;
+  }
 }
 
 template <int D>
@@ -867,6 +1012,21 @@ void Solver<D>::check_state_and_update_dt() {
     amax2 = std::max(amax2, a2);
   }
   const double t = clock_.time();
+  double failed_rank = 0;  // decomposed: 1 + the highest rank that found a bad particle, 0 if none
+  if (link_) {  // the maxima over all ranks: exact, whatever the order
+    double m[3] = {vmax2, amax2, bad != std::numeric_limits<std::size_t>::max() ? link_->rank() + 1.0 : 0.0};
+    link_->max_all(m, 3);
+    vmax2 = m[0];
+    amax2 = m[1];
+    failed_rank = m[2];
+  }
+  if (failed_rank > 0 && bad == std::numeric_limits<std::size_t>::max()) {
+    // Every rank stops at the same step, so that they can gather the failed state together.
+    SphFailure f("stopped with rank " + std::to_string(static_cast<int>(failed_rank) - 1), -1, "", t, clock_.step());
+    f.elsewhere = true;
+    f.collective = true;
+    throw f;
+  }
   if (bad != std::numeric_limits<std::size_t>::max()) {
     const std::size_t i = bad;
     const Real v2 = p_.v[i].squaredNorm(), a2 = p_.a[i].squaredNorm();
@@ -879,13 +1039,9 @@ void Solver<D>::check_state_and_update_dt() {
       what << "density " << p_.rho[i] << " kg/m^3 outside rho0 x (1 +- " << band
            << ") (checks.density_band): the flow is too fast for c0 or unstable (numerics.cfl = " << c_.cfl
            << ", limit " << kCflStabilityLimit << ")";
-    throw SphFailure(what.str(), p_.id[i], format_position<D>(p_.x[i]), t, clock_.step());
-  }
-  if (link_) {  // the maxima over all ranks: exact, whatever the order
-    double m[2] = {vmax2, amax2};
-    link_->max_all(m, 2);
-    vmax2 = m[0];
-    amax2 = m[1];
+    SphFailure f(what.str(), p_.id[i], format_position<D>(p_.x[i]), t, clock_.step());
+    f.collective = link_ != nullptr;
+    throw f;
   }
   const Real dt_cfl = h_ / (c_.c0 + std::sqrt(vmax2));
   const Real dt_force = amax2 > 0 ? std::sqrt(h_ / std::sqrt(amax2)) : std::numeric_limits<Real>::max();
@@ -895,7 +1051,9 @@ void Solver<D>::check_state_and_update_dt() {
     what << "time step collapsed to " << stable_dt_ << " s (below " << c_.checks.min_dt_ratio
          << " x the initial " << initial_dt_ << " s; checks.min_dt_ratio): max |a| = " << std::sqrt(amax2)
          << " m/s^2";
-    throw SphFailure(what.str(), -1, "", t, clock_.step());
+    SphFailure f(what.str(), -1, "", t, clock_.step());
+    f.collective = link_ != nullptr;  // from the maxima over the ranks: the same on every rank
+    throw f;
   }
 }
 

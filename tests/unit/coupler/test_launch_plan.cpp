@@ -102,15 +102,13 @@ TEST(LaunchPlan, WaitsSpinOnlyWhereEveryProcessHasACore) {
   EXPECT_FALSE(plan_launch(c, options(1, 2)).spin_waits);
 }
 
-TEST(LaunchPlan, RealSphRefusesSeveralRanksForACoupledCaseOnly) {
-  try {
-    plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), options(2, 4));
-    FAIL() << "--sph-ranks 2 with wavestrike-sph on a coupled case was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--sph-ranks 2: the coupled interface of wavestrike-sph is not decomposed"),
-              std::string::npos)
-        << e.what();
-  }
+TEST(LaunchPlan, RealSphRunsSeveralRanksForFluidOnlyAndCoupledCases) {
+  // A coupled case: the SPH context of the job has -np 2 (issue 15: the coupled interface is decomposed).
+  const LaunchPlan coupled = plan_launch(parse("time: {end: 1}\nstructure: {backend: fe}\n"), options(2, 4));
+  bool found = false;
+  for (auto it = coupled.argv.begin(); it + 1 != coupled.argv.end(); ++it)
+    if (*it == "-np" && *(it + 1) == "2") found = true;
+  EXPECT_TRUE(found) << coupled.command_line();
   // A fluid-only case runs decomposed: one mpirun with -np 2 of wavestrike-sph.
   const LaunchPlan p = plan_launch(parse("time: {end: 1}\nsph: {dp: 0.01}\n"), options(2, 4));
   const auto np = std::find(p.argv.begin(), p.argv.end(), "-np");

@@ -66,8 +66,10 @@ class CrossingMonitor {
   void begin_window(const ParticleSet<D>& p, const std::vector<Vec<D>>& nodes);
   /// The window's end: counts the fluid particles whose path since begin_window() crossed a facet moving
   /// from the nodes given there to `nodes_now` (each particle at most once). Returns the count of this
-  /// window; last() holds its crossing of the lowest particle id.
-  std::size_t end_window(const ParticleSet<D>& p, const std::vector<Vec<D>>& nodes_now);
+  /// window; last() holds its crossing of the lowest particle id. `counted` (optional, indexed as p): the
+  /// particles to test, 1 each (a decomposed run's owned particles; its ghosts are counted by their owner).
+  std::size_t end_window(const ParticleSet<D>& p, const std::vector<Vec<D>>& nodes_now,
+                         const std::vector<std::uint8_t>* counted = nullptr);
 
   /// Which facets stand (InterfaceState::facet_active: one entry per facet, 0 where its element has failed;
   /// empty: all). A fluid particle whose path crosses only failed facets went through an opening of the

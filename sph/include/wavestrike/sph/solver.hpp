@@ -45,6 +45,12 @@ class SphFailure : public std::runtime_error {
   std::string where;      ///< position, formatted
   double t;
   std::int64_t step;
+  /// Decomposed runs: this rank stopped because another one failed in the same step's check (every
+  /// rank throws there, so that they can gather the failed state); the other rank holds the reason.
+  bool elsewhere = false;
+  /// Decomposed runs: every rank threw at this point of the same step (the collective check); false for a
+  /// failure that one rank found alone (its neighbours wait for it in the next exchange).
+  bool collective = false;
 };
 
 /// Builds the initial particle set of a case: fluid on the lattice with the hydrostatic density of the
@@ -102,6 +108,8 @@ class Solver {
   bool decomposed() const { return link_ != nullptr; }
   const SlabSplit& split() const { return split_; }
   bool owned(std::size_t i) const { return link_ == nullptr || owned_[i] != 0; }
+  /// Decomposed runs: 1 where particle i is owned (indexed as particles()); empty in one process.
+  const std::vector<std::uint8_t>& owned_mask() const { return owned_; }
   ParticleSet<D> gather_owned() const;
   /// Seconds spent in the halo exchange and migration (exchange()), and in the rest of step(), so far.
   double exchange_seconds() const { return exchange_s_; }
@@ -109,6 +117,11 @@ class Solver {
   /// Particles this rank sent to a neighbour as their new owner (migration), and as ghosts, so far.
   long long migrated() const { return migrated_; }
   long long ghosts_sent() const { return ghosts_sent_; }
+  /// Seconds in the gathers of the interface terms to rank 0 (contact or boundary-particle forces, the
+  /// contact work and gap), so far (decomposed coupled runs; inside step_seconds() where a step gathers).
+  double interface_seconds() const { return interface_s_; }
+  /// Interface terms (particle-node or particle-boundary-particle pairs) this rank sent to rank 0, so far.
+  long long interface_terms_sent() const { return interface_terms_sent_; }
   /// Owned fluid particles, and ghost fluid particles, of this rank now.
   std::size_t owned_fluid_count() const;
   /// Takes a state of the whole particle set in the global order (gather_owned() of a decomposed run) with
@@ -129,12 +142,17 @@ class Solver {
   /// Interface nodes of a coupled run (not owned; null: none). Their positions, velocities and volumes
   /// are read when the rates are computed, and their `force` is filled with the contact force of the
   /// fluid on each node (the reaction of the force on the particles). Set them before step().
+  /// Decomposed (issue 15): every rank holds every node and computes the terms of its owned particles;
+  /// the terms are gathered to rank 0 and summed there per node in the global particle order (the order
+  /// of one process), so the force is bitwise that of one process on rank 0 and zero on the others (the
+  /// coupling client sums the ranks: x + 0 = x). update_contact(), contact_work() and
+  /// contact_gap_statistics() are then collective, their results on rank 0.
   void set_interface_nodes(InterfaceNodes<D>* nodes) { nodes_ = nodes; }
   /// Computes the contact forces of the current state again (after the nodes moved, before a step).
   void update_contact();
   /// Work [J] that the contact forces of the current state will do on the particles over a step of dt:
   /// sum_i f_i . (dt v_i + dt^2/2 a_i), the displacement the next step gives each particle.
-  double contact_work(Real dt) const;
+  double contact_work(Real dt);
   /// The contact layer as the last contact pass left it: for every particle within kFirstLayer dp of an
   /// interface node, its distance to the nearest node [dp], and quantiles over those particles. With
   /// nodes at dp/4 on a flat wall the nearest node is at most 1.4 % farther than the wall at 0.75 dp.
@@ -143,7 +161,7 @@ class Solver {
     std::size_t particles = 0;
     Real min = 0, p05 = 0, median = 0, p95 = 0, max = 0;  ///< [dp]
   };
-  ContactGapStatistics contact_gap_statistics() const;
+  ContactGapStatistics contact_gap_statistics();
 
   /// Boundary particles of the structure (`interface: boundary_particles`): their count (0 until the
   /// first update_contact() with the nodes builds them) and their layout on the interface nodes.
@@ -162,7 +180,8 @@ class Solver {
   template <class K>
   void fluid_rate_pass(const K& kernel);
   template <class K>
-  void contact_pass(const K& kernel);
+  void contact_pass(const K& kernel, bool sum_forces);
+  void sum_contact_forces();
   template <class K>
   void boundary_force_pass(const K& kernel);
   bool boundary_model() const { return c_.interface_model == InterfaceModel::boundary_particles; }
@@ -210,6 +229,19 @@ class Solver {
   /// update_contact() can replace them without recomputing the fluid rates.
   std::vector<std::pair<std::uint32_t, Vec<D>>> contact_added_;
   std::vector<Real> contact_r_;  ///< the pair distance of each contact_added_ entry [m]
+  std::vector<Vec<D>> contact_f_;            ///< the force on the particle of each entry [N]
+  std::vector<std::uint32_t> contact_node_;  ///< the node of each entry
+  std::vector<double> work_terms_;
+  /// Boundary particles: per thread slot, the fluid's pair forces on them (boundary index, particle
+  /// order key, force), summed per boundary particle in the particle order.
+  struct InterfaceTerm {
+    std::uint32_t target;
+    std::uint64_t key;
+    Vec<D> f;
+  };
+  std::vector<std::vector<InterfaceTerm>> boundary_terms_;
+  /// Decomposed: the terms of every rank on rank 0 (target, key, f), sorted by (target, key).
+  std::vector<InterfaceTerm> gather_terms(const std::vector<InterfaceTerm>& mine);
   /// contact.scaling: pressure: each particle's pressure filtered over contact.pressure_filter [Pa]
   /// (empty until the first contact pass; permuted with the particles).
   std::vector<Real> contact_p_;
@@ -230,8 +262,8 @@ class Solver {
   std::vector<std::uint8_t> owned_;
   std::array<std::vector<std::uint32_t>, 2> active_cells_;
   std::array<std::vector<char>, 2> send_, recv_;
-  double exchange_s_ = 0, step_s_ = 0;
-  long long migrated_ = 0, ghosts_sent_ = 0;
+  double exchange_s_ = 0, step_s_ = 0, interface_s_ = 0;
+  long long migrated_ = 0, ghosts_sent_ = 0, interface_terms_sent_ = 0;
 };
 
 }  // namespace wavestrike::sph
