@@ -7,8 +7,8 @@ received and did (fe/history.csv: the node forces sent by the SPH drive it) and 
 (sph/history.csv with the contact force, work and crossing columns, sph/probes.csv where present, every
 dataset and attribute of sph/particles.h5, sph/relaxed.h5 and sph/restart.h5). Each decomposed run must
 have had interface terms on at least two ranks (else the gather of the node forces would not be tested).
-With --resume, a job stopped at half time by one SPH process is resumed once by one process and once by
-R ranks (the first of --ranks), and the two resumed jobs are compared the same way. With
+With --resume R, a job stopped at half time by one SPH process is resumed once by one process and once by
+R ranks, and the two resumed jobs are compared the same way (--ranks may then be empty). With
 --interface boundary_particles the case's structure enters the fluid's sums as boundary particles.
 Prints one PASS/FAIL line per comparison and exits 1 on any FAIL.
 """
@@ -61,10 +61,10 @@ def main():
     ap.add_argument("--launcher", required=True, help="build/bin/wavestrike")
     ap.add_argument("--case", required=True)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--ranks", type=int, nargs="+", default=[2, 4])
+    ap.add_argument("--ranks", type=int, nargs="*", default=[2, 4])
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--interface", choices=["contact_potential", "boundary_particles"])
-    ap.add_argument("--resume", action="store_true")
+    ap.add_argument("--resume", type=int, metavar="R", help="resume a 1-process job's restart on R SPH ranks")
     ap.add_argument("--timeout", type=float, default=150)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -76,7 +76,8 @@ def main():
 
     ok = True
     ref = os.path.join(a.out, "ranks1")
-    launch(a, case, ref, 1)
+    if a.ranks:
+        launch(a, case, ref, 1)
     for r in a.ranks:
         d = os.path.join(a.out, f"ranks{r}")
         launch(a, case, d, r)
@@ -87,10 +88,10 @@ def main():
         part = os.path.join(a.out, "part.yaml")
         open(part, "w").write(re.sub(r"^(\s*end:\s*)[0-9.eE+-]+", rf"\g<1>{end / 2:g}", text, count=1, flags=re.M))
         launch(a, part, os.path.join(a.out, "part"), 1)
-        r = a.ranks[0]
+        r = a.resume
         launch(a, case, os.path.join(a.out, "resumed1"), 1, ["--resume", os.path.join(a.out, "part")])
         launch(a, case, os.path.join(a.out, f"resumed{r}"), r, ["--resume", os.path.join(a.out, "part")])
-        files = [f for f in files_of(ref) if f != "sph/relaxed.h5"]
+        files = [f for f in files_of(os.path.join(a.out, "resumed1")) if f != "sph/relaxed.h5"]
         ok = compare(os.path.join(a.out, "resumed1"), os.path.join(a.out, f"resumed{r}"), files,
                      f"resumed on {r} SPH ranks (a 1-process job's restart)") and ok
     print("PASS" if ok else "FAIL")

@@ -77,3 +77,25 @@ add_test(NAME sph_rank_decomposition_bitwise_relaxation
     --sph ${_sph_exe} --mpirun ${MPIEXEC_EXECUTABLE} --case ${CMAKE_CURRENT_SOURCE_DIR}/decomposition_relaxed_2d.yaml
     --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_relaxation --steps 40 --ranks 2 3 --threads 1 --timeout 100)
 set_tests_properties(sph_rank_decomposition_bitwise_relaxation PROPERTIES LABELS integration TIMEOUT 240 PROCESSORS 2)
+
+# Coupled jobs with the SPH decomposed (issue 15): tests/regression/sph/decomposition_float_2d.yaml (a small
+# float_square_half: coupled relaxation, then the released float) through the launcher with 1, 2 and 4 SPH
+# ranks, compared byte for byte (fe/history.csv: the motion the sent node forces drove; sph/history.csv with the
+# contact force, work and crossing columns; sph/particles.h5, relaxed.h5, restart.h5), with the contact
+# potential and with the structure as boundary particles; and a job stopped at half time by one process,
+# resumed by one process and by 2 ranks (scripts/check_coupled_rank_decomposition.py; every job has the
+# launcher's --timeout).
+foreach(_interface contact_potential boundary_particles)
+  add_test(NAME sph_rank_decomposition_coupled_${_interface}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_coupled_rank_decomposition.py
+      --launcher $<TARGET_FILE:wavestrike> --case ${CMAKE_CURRENT_SOURCE_DIR}/decomposition_float_2d.yaml
+      --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_coupled_${_interface} --ranks 2 4
+      --interface ${_interface} --timeout 120)
+  set_tests_properties(sph_rank_decomposition_coupled_${_interface} PROPERTIES LABELS integration TIMEOUT 400
+    PROCESSORS 2)
+endforeach()
+add_test(NAME sph_rank_decomposition_coupled_resume
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_coupled_rank_decomposition.py
+    --launcher $<TARGET_FILE:wavestrike> --case ${CMAKE_CURRENT_SOURCE_DIR}/decomposition_float_2d.yaml
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_coupled_resume --ranks --resume 2 --timeout 120)
+set_tests_properties(sph_rank_decomposition_coupled_resume PROPERTIES LABELS integration TIMEOUT 400 PROCESSORS 2)

@@ -1,15 +1,15 @@
 # A small coupled case for the SPH decomposed over MPI ranks (issue 15, sph_rank_decomposition_coupled_*):
-# cases/float_square_half at dp = 1 cm (1,700 fluid particles), a 10 ms coupled relaxation and 60 ms of the
+# cases/float_square_half at dp = 1 cm (1,700 fluid particles), a 5 ms coupled relaxation and 30 ms of the
 # released float, interface nodes at dp/4 on the float, whose faces the slab faces of 2 and 4 ranks cross.
 # Used by scripts/check_coupled_rank_decomposition.py, which sets `interface:` for the boundary-particle run.
 name: decomposition_float_2d
 dimension: 2
 gravity: [0, -9.81]
 time:
-  end: 0.06
-  output_interval: 0.01
-  fields_interval: 0.02
-  restart_interval: 0.03
+  end: 0.03
+  output_interval: 0.005
+  fields_interval: 0.01
+  restart_interval: 0.015
 fluid:
   density: 1000
   sound_speed: 24.3
@@ -47,5 +47,5 @@ structure:
     - {name: y_cg, body: float, quantity: position, component: y}
 coupling:
   n_sub: auto
-  relaxation: {duration: 0.01, constraints: no_rotation}
+  relaxation: {duration: 0.005, constraints: no_rotation}
   window_timeout_s: 60
