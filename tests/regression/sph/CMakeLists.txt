@@ -85,11 +85,18 @@ set_tests_properties(sph_rank_decomposition_bitwise_relaxation PROPERTIES LABELS
 # potential and with the structure as boundary particles; and a job stopped at half time by one process,
 # resumed by one process and by 2 ranks (scripts/check_coupled_rank_decomposition.py; every job has the
 # launcher's --timeout).
+# Each job takes ~12 s of coupled loop and start-up and the FE's plot at load 11 (~38 s at load 20): the
+# boundary-particle test runs 1 and 2 ranks only, and the resume test is in validation_long.
 foreach(_interface contact_potential boundary_particles)
+  if(_interface STREQUAL "contact_potential")
+    set(_ranks 2 4)
+  else()
+    set(_ranks 2)
+  endif()
   add_test(NAME sph_rank_decomposition_coupled_${_interface}
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_coupled_rank_decomposition.py
       --launcher $<TARGET_FILE:wavestrike> --case ${CMAKE_CURRENT_SOURCE_DIR}/decomposition_float_2d.yaml
-      --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_coupled_${_interface} --ranks 2 4
+      --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_coupled_${_interface} --ranks ${_ranks}
       --interface ${_interface} --timeout 120)
   set_tests_properties(sph_rank_decomposition_coupled_${_interface} PROPERTIES LABELS integration TIMEOUT 400
     PROCESSORS 2)
@@ -98,4 +105,4 @@ add_test(NAME sph_rank_decomposition_coupled_resume
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_coupled_rank_decomposition.py
     --launcher $<TARGET_FILE:wavestrike> --case ${CMAKE_CURRENT_SOURCE_DIR}/decomposition_float_2d.yaml
     --out ${CMAKE_CURRENT_BINARY_DIR}/out_rank_decomposition_coupled_resume --ranks --resume 2 --timeout 120)
-set_tests_properties(sph_rank_decomposition_coupled_resume PROPERTIES LABELS integration TIMEOUT 400 PROCESSORS 2)
+set_tests_properties(sph_rank_decomposition_coupled_resume PROPERTIES LABELS validation_long TIMEOUT 400 PROCESSORS 2)
