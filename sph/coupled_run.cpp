@@ -124,13 +124,20 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     std::string reason = f.elsewhere ? std::string() :
         fmt::format("t = {:.6g} s: {}{}", f.t, f.what(), f.particle >= 0 ? fmt::format(" (particle {} at {})", f.particle, f.where) : "");
     if (decomposed) {
-      std::vector<char> mine(reason.begin(), reason.end()), all;
-      if (!mine.empty()) mine.push_back('\n');
+      // Each failing rank's "order reason" line; the lowest order is one process's report.
+      const std::string line = f.elsewhere ? std::string() : fmt::format("{:020d} {}\n", f.order, reason);
+      std::vector<char> mine(line.begin(), line.end()), all;
       link->gather_to_root(mine, all);
       mirror_now();
       if (!root) wait_for_abort();
-      std::string first(all.begin(), all.end());
-      reason = first.substr(0, first.find('\n'));
+      std::string lowest;
+      for (std::size_t at = 0; at < all.size();) {
+        const std::size_t end = std::find(all.begin() + at, all.end(), '\n') - all.begin();
+        const std::string l(all.begin() + at, all.begin() + end);
+        if (lowest.empty() || l < lowest) lowest = l;  // fixed-width order first: string order is numeric
+        at = end + 1;
+      }
+      reason = lowest.substr(21);
     }
     sim->write_restart("failed");
     part.abort(reason + " (" + opt.out_dir + "/failed_state.h5: the state of the failed step)");

@@ -247,13 +247,21 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
       std::string mine_s;
       if (!f.elsewhere)
         mine_s = json{{"reason", f.what()}, {"particle", f.particle}, {"position", f.where}, {"t", f.t},
-                      {"step", f.step}, {"rank", link.rank()}}.dump() + "\n";
+                      {"step", f.step}, {"rank", link.rank()}, {"order", f.order}}.dump() + "\n";
       std::vector<char> mine(mine_s.begin(), mine_s.end()), all;
       link.gather_to_root(mine, all);
       mirror_now();
       if (root) {
-        const std::string first(all.begin(), all.end());
-        const json failure = json::parse(first.substr(0, first.find('\n')));
+        // Of several failing ranks, the lowest global order is the particle one process reports.
+        json failure;
+        const std::string lines(all.begin(), all.end());
+        for (std::size_t at = 0; at < lines.size();) {
+          const std::size_t end = lines.find('\n', at);
+          const json one = json::parse(lines.substr(at, end - at));
+          if (failure.is_null() || one["order"].get<std::uint64_t>() < failure["order"].get<std::uint64_t>()) failure = one;
+          at = end + 1;
+        }
+        failure.erase("order");
         const std::int64_t particle = failure["particle"].get<std::int64_t>();
         spdlog::error("rank {}: run stopped at t = {:.6g} s (step {}): {}{}", failure["rank"].get<int>(),
                       failure["t"].get<double>(), failure["step"].get<std::int64_t>(), failure["reason"].get<std::string>(),

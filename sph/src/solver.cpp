@@ -347,7 +347,8 @@ std::vector<typename Solver<D>::InterfaceTerm> Solver<D>::gather_terms(const std
     std::memcpy(&out[k].key, at + 4, 8);
     for (int d = 0; d < D; ++d) std::memcpy(&out[k].f[d], at + 12 + 8 * d, 8);
   }
-  // (target, key) is unique: each particle contributes once to each node / boundary particle.
+  // (target, key) is unique for the forces and the work (a particle contributes once to each node or
+  // boundary particle); the gap's pairs (target 0) are sorted again by (key, distance) by their caller.
   std::sort(out.begin(), out.end(), [](const InterfaceTerm& a, const InterfaceTerm& b) {
     return a.target != b.target ? a.target < b.target : a.key < b.key;
   });
@@ -1041,6 +1042,7 @@ void Solver<D>::check_state_and_update_dt() {
            << ", limit " << kCflStabilityLimit << ")";
     SphFailure f(what.str(), p_.id[i], format_position<D>(p_.x[i]), t, clock_.step());
     f.collective = link_ != nullptr;
+    f.order = link_ ? key_[i] : i;
     throw f;
   }
   const Real dt_cfl = h_ / (c_.c0 + std::sqrt(vmax2));

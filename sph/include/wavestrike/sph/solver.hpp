@@ -51,6 +51,9 @@ class SphFailure : public std::runtime_error {
   /// Decomposed runs: every rank threw at this point of the same step (the collective check); false for a
   /// failure that one rank found alone (its neighbours wait for it in the next exchange).
   bool collective = false;
+  /// The failing particle's place in the global order (its index in one process): of several ranks'
+  /// failures in one step, the lowest is the one a single process reports.
+  std::uint64_t order = 0;
 };
 
 /// Builds the initial particle set of a case: fluid on the lattice with the hydrostatic density of the
