@@ -68,12 +68,31 @@ struct CcxCase {
   std::string interface;  ///< the node set's name, upper case (CalculiX's names are)
   int dim = 3;
   bool energies = false;  ///< the deck asks for energy output (*EL PRINT / *EL FILE with ELSE, ELKE or ENER)
+  /// The coupled relaxation (structure.relaxation): ccx has no dynamic relaxation of its own, so wavestrike-ccx
+  /// damps every node's velocities by exp(-c dt) after each increment of a relaxation window (v' = -c v,
+  /// wavestrike-fe's relaxation damping; for a rigid body a uniform scaling keeps the velocity field rigid)
+  /// and, while the coupler's relaxation constraints act (coupling.relaxation.constraints), holds the
+  /// displacements of the node set `hold` where they were (velocities and accelerations zero): for a
+  /// *RIGID BODY its ROT NODE, i.e. no rotation.
+  double relaxation_damping = 10.0;  ///< 1/s (wavestrike-fe's default)
+  std::string hold;                  ///< node set, upper case; empty: none
 
   static CcxCase load(const std::string& file) {
     const auto root = common::CaseNode::load_file(file);
     const auto s = root.map("structure");
-    s.allow_keys({"backend", "deck", "interface"});
+    s.allow_keys({"backend", "deck", "interface", "relaxation"});
     CcxCase c;
+    if (const auto r = s.optional_map("relaxation")) {
+      r->allow_keys({"damping", "hold"});
+      c.relaxation_damping = r->real_or("damping", c.relaxation_damping, common::Bounds::positive());
+      c.hold = upper(r->text_or("hold", ""));
+    }
+    // The coupler's relaxation constraints must mean something here: a held node set.
+    if (const auto cp = root.optional_map("coupling"))
+      if (const auto cr = cp->optional_map("relaxation"))
+        if (cr->text_or("constraints", "none") != "none" && c.hold.empty())
+          cr->fail("constraints", "wavestrike-ccx holds a node set during the relaxation: name it in "
+                                  "structure.relaxation.hold (a *RIGID BODY's ROT NODE set for no_rotation)");
     c.dim = static_cast<int>(root.integer_or("dimension", 3, common::Bounds::closed(2, 3)));
     fs::path deck = s.text("deck");
     if (deck.is_relative()) deck = fs::absolute(fs::path(file).parent_path() / deck);
@@ -84,7 +103,7 @@ struct CcxCase {
     c.interface = upper(s.text("interface"));
     if (c.interface.empty() || c.interface.size() > 80) s.fail("interface", "a node set name of 1 to 80 characters");
     // What can be seen without running ccx: the set and a *DYNAMIC step (names and keywords are case-free).
-    bool has_set = false, has_dynamic = false, in_el_output = false;
+    bool has_set = false, has_hold = false, has_dynamic = false, in_el_output = false;
     std::string line;
     while (std::getline(in, line)) {
       std::string u = upper(line);
@@ -98,8 +117,12 @@ struct CcxCase {
           if (key == "ELSE" || key == "ELKE" || key == "ENER") c.energies = true;
       }
       if ((u.rfind("*NSET", 0) == 0 || u.rfind("*NODE", 0) == 0) && (u + ",").find("NSET=" + c.interface + ",") != std::string::npos) has_set = true;
+      if (!c.hold.empty() && (u.rfind("*NSET", 0) == 0 || u.rfind("*NODE", 0) == 0) &&
+          (u + ",").find("NSET=" + c.hold + ",") != std::string::npos)
+        has_hold = true;
       if (u.rfind("*DYNAMIC", 0) == 0) has_dynamic = true;
     }
+    if (!c.hold.empty() && !has_hold) s.map("relaxation").fail("hold", "the deck " + c.deck + " defines no *NSET, NSET=" + c.hold);
     if (!has_set) s.fail("interface", "the deck " + c.deck + " defines no *NSET, NSET=" + c.interface);
     if (!has_dynamic) s.fail("deck", c.deck + " has no *DYNAMIC step (the coupling hooks are in ccx's nonlinear dynamic loop)");
     return c;
@@ -140,6 +163,13 @@ struct Shared {
   std::size_t next_sub = 0;
   bool ends_sub_step = false;     ///< the running increment ends on sub_end[next_sub]
   std::vector<double> resume_accold;  ///< a restart's accelerations, put back at the first increment
+  // The coupled relaxation (CcxCase::relaxation_damping, hold).
+  bool relaxing = false;          ///< the window ccx runs is a relaxation window: damp the velocities
+  bool holding = false;           ///< ... with the relaxation constraints: hold the set `hold`
+  std::vector<int> hold_nodes;    ///< CalculiX node numbers of the set `hold`
+  std::vector<double> held_u;     ///< their displacements (3 per node) when the hold began
+  double increment_s = 0;         ///< the running increment's length, s
+  double phase_start_s = 0;       ///< the step time (theta * tper) at which the current phase's clock is 0
   long long increments = 0;
   double ccx_wall_s = 0;          ///< wall time ccx ran (its share of the job)
 };
@@ -269,8 +299,18 @@ class CcxBackend final : public structure::Backend {
 
   double stable_time_step() override { return g->stable_dt; }
 
+  /// on: the windows that follow are damped (advance() reads the window's phase and constraints). off:
+  /// the relaxation's end: every velocity to zero (ccx's explicit state keeps its accelerations, those of
+  /// the current loads), the hold released, the phase clock back to 0 while ccx's step clock goes on.
   void set_relaxation(bool on) override {
-    if (on) throw structure::Failure("wavestrike-ccx has no dynamic relaxation (give the case no relaxation phase)");
+    std::unique_lock lock(g->m);
+    g->relaxing = on;
+    if (on) return;
+    g->holding = false;
+    g->held_u.clear();
+    std::fill(g->veold, g->veold + static_cast<std::size_t>(g->mt) * g->nk, 0.0);
+    g->phase_start_s += common::SimClock::seconds(ticks_);
+    ticks_ = 0;
   }
 
   void advance(const structure::Window& w, std::span<const double> f) override {
@@ -282,8 +322,17 @@ class CcxBackend final : public structure::Backend {
     for (std::size_t k = 0; k < ng; ++k)
       for (std::size_t i = g->group[k]; i < g->group[k + 1]; ++i)
         for (int d = 0; d < 3; ++d) g->force[3 * i + d] = d < dim ? f[k * dim + d] * g->share[k] : 0.0;
+    g->relaxing = w.phase == structure::Phase::relaxation;
+    if (w.constraints_active && !g->holding) {  // the hold begins: the set stays at its displacements now
+      if (g->hold_nodes.empty()) throw structure::Failure("relaxation constraints act but structure.relaxation.hold names no set");
+      g->held_u.clear();
+      for (int n : g->hold_nodes)
+        for (int d = 0; d < 3; ++d) g->held_u.push_back(g->vold[g->mt * (n - 1) + 1 + d]);
+    }
+    g->holding = w.constraints_active;
     g->sub_end.clear();
-    for (int k = 0; k < w.n_sub; ++k) g->sub_end.push_back(common::SimClock::seconds(w.sub_step_end_ticks(k + 1)));
+    for (int k = 0; k < w.n_sub; ++k)
+      g->sub_end.push_back(g->phase_start_s + common::SimClock::seconds(w.sub_step_end_ticks(k + 1)));
     g->next_sub = 0;
     const auto t0 = std::chrono::steady_clock::now();
     g->ccx_turn = true;
@@ -334,8 +383,13 @@ class CcxBackend final : public structure::Backend {
     restore("sti", g->sti, 6ull * g->mi0 * g->ne);
     if (g->nstate > 0) restore("xstate", g->xstate, static_cast<std::size_t>(g->nstate) * g->mi0 * g->ne);
     ticks_ = d.integer_array("clock").at(0);
-    *g->theta_at_setup = common::SimClock::seconds(ticks_) / g->tper;
-    return structure::Phase::transient;
+    g->phase_start_s = d.real_array("phase_start_s").at(0);
+    g->held_u = d.reals.count("held_u") ? d.reals.at("held_u") : std::vector<double>{};
+    g->holding = !g->held_u.empty();
+    const bool relaxation = d.text("phase") == "relaxation";
+    g->relaxing = relaxation;
+    *g->theta_at_setup = (g->phase_start_s + common::SimClock::seconds(ticks_)) / g->tper;
+    return relaxation ? structure::Phase::relaxation : structure::Phase::transient;
   }
   void write_restart(const std::string& file) override {
     common::RestartData d;
@@ -346,6 +400,9 @@ class CcxBackend final : public structure::Backend {
     d.reals["sti"].assign(g->sti, g->sti + 6ull * g->mi0 * g->ne);
     if (g->nstate > 0) d.reals["xstate"].assign(g->xstate, g->xstate + static_cast<std::size_t>(g->nstate) * g->mi0 * g->ne);
     d.integers["clock"] = {ticks_};
+    d.reals["phase_start_s"] = {g->phase_start_s};
+    if (g->holding) d.reals["held_u"] = g->held_u;
+    d.texts["phase"] = g->relaxing ? "relaxation" : "transient";
     d.texts["program"] = "wavestrike-ccx";
     d.texts["deck"] = g->cfg.deck;
     d.write(file);
@@ -443,6 +500,22 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
   std::sort(members.begin(), members.end());
   members.erase(std::unique(members.begin(), members.end()), members.end());
   if (members.empty()) ccx_fail(lock, "the node set " + name + " is empty");
+  g->hold_nodes.clear();
+  if (!g->cfg.hold.empty()) {
+    int h = -1;
+    for (int i = 0; i < *nset; ++i) {
+      std::string n(set + 81 * i, 81);
+      n = n.substr(0, n.find_last_not_of(" \0", std::string::npos, 2) + 1);
+      if (n == g->cfg.hold + "N") h = i;
+    }
+    if (h < 0) ccx_fail(lock, "the deck has no node set " + g->cfg.hold + " (structure.relaxation.hold)");
+    for (int j = istartset[h] - 1; j < iendset[h]; ++j) {
+      if (ialset[j] > 0) g->hold_nodes.push_back(ialset[j]);
+      else
+        for (int n = ialset[j - 2] - ialset[j]; n < ialset[j - 1]; n -= ialset[j]) g->hold_nodes.push_back(n);
+    }
+    if (g->hold_nodes.empty()) ccx_fail(lock, "the node set " + g->cfg.hold + " (structure.relaxation.hold) is empty");
+  }
   std::map<int, std::size_t> index;  // node -> member
   for (std::size_t i = 0; i < members.size(); ++i) index[members[i]] = i;
 
@@ -609,6 +682,7 @@ extern "C" void wavestrike_ccx_increment_start(double* theta, double* dtheta, do
   }
   g->ends_sub_step = *iexpl > 1 || *dtheta >= remaining * (1 - 1e-12);
   if (g->ends_sub_step) *dtheta = remaining;
+  g->increment_s = *dtheta * *tper;
   (void)icutb;
 }
 
@@ -641,6 +715,17 @@ extern "C" void wavestrike_ccx_increment_end(double* theta, double* vold, double
   g->allwk = allwk;
   g->has_energies = *nener == 1;
   ++g->increments;
+  if (g->relaxing) {  // the coupled relaxation (CcxCase::relaxation_damping): v' = -c v over the increment
+    const double f = std::exp(-g->cfg.relaxation_damping * g->increment_s);
+    for (int n = 0; n < g->nk; ++n)
+      for (int d = 1; d <= 3; ++d) veold[g->mt * n + d] *= f;
+  }
+  if (g->holding)  // the relaxation constraints: the set `hold` stays where it was
+    for (std::size_t i = 0; i < g->hold_nodes.size(); ++i)
+      for (int d = 0; d < 3; ++d) {
+        const int k = g->mt * (g->hold_nodes[i] - 1) + 1 + d;
+        vold[k] = g->held_u[3 * i + d], veold[k] = 0.0, accold[k] = 0.0;
+      }
   if (!g->ends_sub_step) return;
   *theta = g->sub_end[g->next_sub] / g->tper;  // the sub-step end itself (the sum of increments rounds)
   if (++g->next_sub == g->sub_end.size()) hand_to_runner(lock);
