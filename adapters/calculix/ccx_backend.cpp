@@ -72,7 +72,7 @@ struct CcxCase {
   /// damps every node's velocities by exp(-c dt) after each increment of a relaxation window (v' = -c v,
   /// wavestrike-fe's relaxation damping; for a rigid body a uniform scaling keeps the velocity field rigid)
   /// and, while the coupler's relaxation constraints act (coupling.relaxation.constraints), holds the
-  /// displacements of the node set `hold` where they were (velocities and accelerations zero): for a
+  /// displacements of the node set `hold` where they were (velocities zero): for a
   /// *RIGID BODY its ROT NODE, i.e. no rotation.
   double relaxation_damping = 10.0;  ///< 1/s (wavestrike-fe's default)
   std::string hold;                  ///< node set, upper case; empty: none
@@ -167,7 +167,13 @@ struct Shared {
   bool relaxing = false;          ///< the window ccx runs is a relaxation window: damp the velocities
   bool holding = false;           ///< ... with the relaxation constraints: hold the set `hold`
   std::vector<int> hold_nodes;    ///< CalculiX node numbers of the set `hold`
-  std::vector<double> held_u;     ///< their displacements (3 per node) when the hold began
+  /// *RIGID BODY MPCs (wavestrike_ccx_mpcs): per rigid MPC, its node, ref node and rot node (1-based)
+  std::vector<std::array<int, 3>> rigid_mpcs;
+  /// the nodes of the bodies whose rot node is held, with their ref node: while held, such a node moves with
+  /// its ref node (a fixed rotation: a fixed offset). ccx computes a body node's values inside the increment
+  /// from its MPC, i.e. with that increment's rotation, before the hold resets the rot node.
+  std::vector<std::array<int, 2>> held_body;
+  std::vector<double> held_u;     ///< displacements (3 per node) when the hold began: the set, then held_body
   double increment_s = 0;         ///< the running increment's length, s
   double phase_start_s = 0;       ///< the step time (theta * tper) at which the current phase's clock is 0
   long long increments = 0;
@@ -328,6 +334,8 @@ class CcxBackend final : public structure::Backend {
       g->held_u.clear();
       for (int n : g->hold_nodes)
         for (int d = 0; d < 3; ++d) g->held_u.push_back(g->vold[g->mt * (n - 1) + 1 + d]);
+      for (const auto& [n, ref] : g->held_body)
+        for (int d = 0; d < 3; ++d) g->held_u.push_back(g->vold[g->mt * (n - 1) + 1 + d] - g->vold[g->mt * (ref - 1) + 1 + d]);
     }
     g->holding = w.constraints_active;
     g->sub_end.clear();
@@ -473,6 +481,22 @@ class CcxBackend final : public structure::Backend {
 
 // ---- the hooks (ccx thread) ----
 
+extern "C" void wavestrike_ccx_mpcs(ITG* nmpc, ITG* ipompc, ITG* nodempc, char* labmpc) {
+  if (!g) return;
+  std::unique_lock lock(g->m);
+  g->rigid_mpcs.clear();
+  for (int i = 0; i < *nmpc; ++i) {
+    if (std::strncmp(labmpc + 20 * i, "RIGID", 5) != 0) continue;
+    int term = ipompc[i];  // (node, dof), (ref node, dof), (rot node, 1), ...
+    int t[3] = {0, 0, 0};
+    for (int k = 0; k < 3 && term > 0; ++k) {
+      t[k] = nodempc[3 * (term - 1)];
+      term = nodempc[3 * (term - 1) + 2];
+    }
+    if (t[2] > 0) g->rigid_mpcs.push_back({t[0], t[1], t[2]});
+  }
+}
+
 extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, char* lakon, ITG* ne, char* set, ITG* nset,
                                      ITG* istartset, ITG* iendset, ITG* ialset, ITG* nodeforc, ITG* ndirforc, ITG* nforc,
                                      double* xforcact, double* vold, double* veold, double* accold, ITG* mi, double* tinc,
@@ -515,6 +539,13 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
         for (int n = ialset[j - 2] - ialset[j]; n < ialset[j - 1]; n -= ialset[j]) g->hold_nodes.push_back(n);
     }
     if (g->hold_nodes.empty()) ccx_fail(lock, "the node set " + g->cfg.hold + " (structure.relaxation.hold) is empty");
+  }
+  g->held_body.clear();
+  {
+    std::map<int, int> ref_of;  // body node -> its ref node, for bodies whose rot node is held
+    for (const auto& [node, ref, rot] : g->rigid_mpcs)
+      if (std::find(g->hold_nodes.begin(), g->hold_nodes.end(), rot) != g->hold_nodes.end()) ref_of[node] = ref;
+    for (const auto& [node, ref] : ref_of) g->held_body.push_back({node, ref});
   }
   std::map<int, std::size_t> index;  // node -> member
   for (std::size_t i = 0; i < members.size(); ++i) index[members[i]] = i;
@@ -720,12 +751,23 @@ extern "C" void wavestrike_ccx_increment_end(double* theta, double* vold, double
     for (int n = 0; n < g->nk; ++n)
       for (int d = 1; d <= 3; ++d) veold[g->mt * n + d] *= f;
   }
-  if (g->holding)  // the relaxation constraints: the set `hold` stays where it was
+  // The relaxation constraints: the set `hold` stays where it was (displacement and velocity; its
+  // acceleration stays the one ccx computed under the current loads, so that the release starts the
+  // explicit scheme, v += h ((1 - gamma) a_old + gamma a_new), from the right a_old).
+  if (g->holding) {
     for (std::size_t i = 0; i < g->hold_nodes.size(); ++i)
       for (int d = 0; d < 3; ++d) {
         const int k = g->mt * (g->hold_nodes[i] - 1) + 1 + d;
-        vold[k] = g->held_u[3 * i + d], veold[k] = 0.0, accold[k] = 0.0;
+        vold[k] = g->held_u[3 * i + d], veold[k] = 0.0;
       }
+    // a held rot node's body: each node translates with its ref node, at its offset from the hold's start
+    const std::size_t o = 3 * g->hold_nodes.size();
+    for (std::size_t i = 0; i < g->held_body.size(); ++i)
+      for (int d = 0; d < 3; ++d) {
+        const int k = g->mt * (g->held_body[i][0] - 1) + 1 + d, r = g->mt * (g->held_body[i][1] - 1) + 1 + d;
+        vold[k] = vold[r] + g->held_u[o + 3 * i + d], veold[k] = veold[r];
+      }
+  }
   if (!g->ends_sub_step) return;
   *theta = g->sub_end[g->next_sub] / g->tper;  // the sub-step end itself (the sum of increments rounds)
   if (++g->next_sub == g->sub_end.size()) hand_to_runner(lock);

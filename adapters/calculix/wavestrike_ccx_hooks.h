@@ -9,6 +9,11 @@
 extern "C" {
 #endif
 
+/* Just before wavestrike_ccx_setup: the deck's MPCs (ipompc: each MPC's first term, 1-based into nodempc's
+   triples node, dof, next; labmpc 20 characters each). A *RIGID BODY is one 'RIGID' MPC per node and
+   direction, terms (node, dof), (ref node, dof), (rot node, 1..3), ... (rigidmpc.f): the back end keeps the
+   node -> ref node pairs of the bodies whose rot node it holds during a relaxation. */
+void wavestrike_ccx_mpcs(ITG *nmpc, ITG *ipompc, ITG *nodempc, char *labmpc);
 /* Before the step's initial acceleration (and the first mass matrix): finds the interface node set,
    maps it onto the deck's *CLOAD entries, publishes the interface and the stable increment *tinc (ccx's
    Courant estimate in explicit dynamics), then waits for the first window and writes its forces into

@@ -485,6 +485,107 @@ TEST(CalculixShells, FreeS4RPlateDeclaresItsShellNodesAndItsMassCentreMovesAsNFO
   std::printf("[calculix] free S4R plate: %zu states to t = %.3g s, mass centre %.4g m down, largest error %.3g m\n",
               rows.size(), rows.back()[2] * kTick, -0.5 * az * std::pow(rows.back()[2] * kTick, 2), worst);
 }
+
+// The coupled relaxation with CalculiX (wavestrike-ccx damps the velocities and holds a node set; ccx has
+// no relaxation of its own): the suite's block as a *RIGID BODY (REF NODE 100 moves in x, y; ROT NODE 101,
+// set ROT, turns about z), a held force F on each of its N = 4 twins along x and a moment Mz on the ROT
+// NODE (a *CLOAD of the deck), no gravity. coupling.relaxation 0.01 s with constraints no_rotation,
+// structure.relaxation {damping: c, hold: ROT}; then 0.01 s of transient. Closed forms:
+//   relaxation: no rotation (every node moves the same); v' = a - c v, a = N F / M: v = (a / c)(1 - e^{-ct}),
+//     x - x0 = (a / c)(t - (1 - e^{-ct}) / c). ccx's increment takes the full acceleration, then the damping
+//     e^{-ch} (an operator split, first order in c h): both within c h of the ODE's values (c h = 1e-3);
+//   transient (its clock from 0): velocities zeroed at the start, then the translation a t^2 / 2 and the
+//     rotation theta = alpha t^2 / 2 about the moving reference node, alpha = Mz / I with I the lumped
+//     corner masses' M (0.05^2 + 0.05^2) (a rigid body's inertia in ccx's explicit dynamics, Session 3).
+//     Constant force and moment: exact for the integrator up to rounding and the rigid MPCs' update.
+TEST(CalculixRelaxation, RigidBlockIsDampedAndHeldThenReleasedToTurnAsMzOverI) {
+  const double mass = 2.0, f = 0.5, mz = 0.01, c = 10.0, h = 1e-4;
+  const double a = 4 * f / mass, inertia = mass * 0.005, alpha = mz / inertia;
+  const std::string d = test_dir("calculix_relaxation");
+  const std::string deck = write_file(
+      d + "/rigid.inp",
+      "*HEADING\nwavestrike conformance: a rigid block (plane-strain slab of one C3D8, *RIGID BODY)\n"
+      "*NODE, NSET=NALL\n1, 0.45, 0.95, 0.\n2, 0.55, 0.95, 0.\n3, 0.55, 1.05, 0.\n4, 0.45, 1.05, 0.\n"
+      "5, 0.45, 0.95, 1.\n6, 0.55, 0.95, 1.\n7, 0.55, 1.05, 1.\n8, 0.45, 1.05, 1.\n"
+      "*NODE, NSET=REF\n100, 0.5, 1.0, 0.5\n*NODE, NSET=ROT\n101, 0.5, 1.0, 0.5\n"
+      "*ELEMENT, TYPE=C3D8, ELSET=EALL\n1, 1, 2, 3, 4, 5, 6, 7, 8\n"
+      "*MATERIAL, NAME=BLOCK\n*ELASTIC\n1.0e6, 0.3\n*DENSITY\n" + fmt_real(mass / 0.01) + "\n"
+      "*SOLID SECTION, ELSET=EALL, MATERIAL=BLOCK\n*RIGID BODY, NSET=NALL, REF NODE=100, ROT NODE=101\n"
+      "*BOUNDARY\n100, 3, 3\n101, 1, 2\n*STEP, NLGEOM, INC=100000000\n*DYNAMIC, EXPLICIT\n1.0e-4, 1.0\n"
+      "*CLOAD\nNALL, 1, 0.\nNALL, 2, 0.\n101, 3, " + fmt_real(mz) + "\n*END STEP\n");
+  const std::string cf = write_file(
+      d + "/case.yaml", "name: conformance_calculix_relaxation\ndimension: 2\ngravity: [0, 0]\n"
+                        "time: {end: 0.01, output_interval: 0.0025}\nconformance_sph: {dt: " + fmt_real(h) +
+                        ", force: [" + fmt_real(f) + ", 0]}\nstructure:\n  backend: calculix\n  deck: " + deck +
+                        "\n  interface: NALL\n  relaxation: {damping: " + fmt_real(c) + ", hold: ROT}\n"
+                        "coupling: {n_sub: auto, window_timeout_s: 20, relaxation: {duration: 0.01, constraints: no_rotation}}\n");
+  const JobResult r = launch(cf, d + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = read_states(d + "/out/sph/states.csv", 4);
+  ASSERT_GT(rows.size(), 150u);
+  const State& s0 = rows.front();
+  // the transient's first state: the first row of phase transient (after the relaxation's last window)
+  std::size_t k0 = 0;
+  while (k0 < rows.size() && rows[k0].phase == rows.front().phase) ++k0;
+  ASSERT_LT(k0, rows.size()) << "no transient rows";
+  double worst_relax_v = 0, worst_turn = 0, worst_rot = 0;
+  for (std::size_t k = 0; k < k0; ++k) {
+    const State& s = rows[k];
+    const double t = static_cast<double>(s.t_ticks) * kTick, e = std::exp(-c * t);
+    const double v_ref = a / c * (1 - e), x_ref = a / c * (t - (1 - e) / c);
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_NEAR(s.v[2 * i], v_ref, c * h * v_ref + 1e-12) << "relaxation t = " << t;
+      EXPECT_NEAR(s.x[2 * i] - s0.x[2 * i], x_ref, c * h * x_ref + 1e-12) << "relaxation t = " << t;
+      // held: no rotation, every node moves as node 0
+      EXPECT_NEAR(s.x[2 * i + 1] - s0.x[2 * i + 1], 0.0, 1e-14) << "relaxation t = " << t;
+      EXPECT_NEAR(s.v[2 * i + 1], 0.0, 1e-12) << "relaxation t = " << t;
+      worst_relax_v = std::max(worst_relax_v, std::abs(s.v[2 * i] - v_ref) / std::max(v_ref, 1e-30));
+      worst_rot = std::max(worst_rot, std::abs(s.x[2 * i + 1] - s0.x[2 * i + 1]));
+    }
+  }
+  // The transient's first state (t = 0 on its clock) is the relaxed one, sent before the runner learns
+  // that the next window starts the transient (its velocities are the relaxation's; they are zeroed then).
+  const State& s1 = rows[k0];
+  const double t1 = static_cast<double>(s1.t_ticks) * kTick;
+  ASSERT_EQ(s1.t_ticks, 0) << "the transient's clock starts at 0";
+  const auto expected = [&](const State& ref, double t_ref, double t, std::size_t i, double out[4]) {
+    // ref: a transient state at t_ref; the rigid motion from rest at t = 0 (centre c0, offsets r0)
+    const double th_ref = 0.5 * alpha * t_ref * t_ref, th = 0.5 * alpha * t * t;
+    double cx = 0, cy = 0;
+    for (std::size_t j = 0; j < 4; ++j) cx += ref.x[2 * j] / 4, cy += ref.x[2 * j + 1] / 4;
+    const double c0x = cx - 0.5 * a * t_ref * t_ref, c0y = cy;
+    const double rx = ref.x[2 * i] - cx, ry = ref.x[2 * i + 1] - cy;  // offset at t_ref: rotate back
+    const double r0x = std::cos(th_ref) * rx + std::sin(th_ref) * ry, r0y = -std::sin(th_ref) * rx + std::cos(th_ref) * ry;
+    const double w = alpha * t;
+    const double px = std::cos(th) * r0x - std::sin(th) * r0y, py = std::sin(th) * r0x + std::cos(th) * r0y;
+    out[0] = c0x + 0.5 * a * t * t + px;
+    out[1] = c0y + py;
+    out[2] = a * t - w * py;
+    out[3] = w * px;
+  };
+  for (std::size_t k = k0; k < rows.size(); ++k) {
+    const State& s = rows[k];
+    const double t = static_cast<double>(s.t_ticks) * kTick;
+    for (std::size_t i = 0; i < 4; ++i) {
+      double e[4];
+      expected(s1, t1, t, i, e);
+      const double turn = 0.07 * 0.5 * alpha * t * t;  // the rotation's displacement of a corner
+      EXPECT_NEAR(s.x[2 * i], e[0], 1e-6 * turn + 1e-12) << "transient t = " << t << " node " << i;
+      EXPECT_NEAR(s.x[2 * i + 1], e[1], 1e-6 * turn + 1e-12) << "transient t = " << t << " node " << i;
+      if (k > k0) {
+        EXPECT_NEAR(s.v[2 * i], e[2], 1e-6 * a * t + 1e-12) << "transient t = " << t << " node " << i;
+        EXPECT_NEAR(s.v[2 * i + 1], e[3], 1e-6 * 0.07 * alpha * t + 1e-12) << "transient t = " << t << " node " << i;
+      }
+      worst_turn = std::max(worst_turn, std::hypot(s.x[2 * i] - e[0], s.x[2 * i + 1] - e[1]));
+    }
+  }
+  const State& last = rows.back();
+  const double tl = static_cast<double>(last.t_ticks) * kTick;
+  std::printf("[calculix] relaxation: %zu relaxation states (largest relative velocity error %.3g against the ODE, "
+              "c h = %.3g; largest rotation %.3g m), %zu transient states to t = %.4g s (turned %.4g rad; largest "
+              "position error %.3g m)\n", k0, worst_relax_v, c * h, worst_rot, rows.size() - k0, tl,
+              0.5 * alpha * tl * tl, worst_turn);
+}
 #endif
 
 }  // namespace
