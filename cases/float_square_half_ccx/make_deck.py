@@ -90,8 +90,11 @@ out += ["*MATERIAL, NAME=RING", "*ELASTIC", f"{E:.6g}, {nu}", "*DENSITY", f"{rho
         "*BOUNDARY", f"{ref}, 3, 3", f"{rot}, 1, 2",
         # the period covers the relaxation (0.5 s) and the transient (40 s)
         "*STEP, NLGEOM, INC=1000000000", "*DYNAMIC, EXPLICIT", "1.0e-4, 41.0",
-        "*CLOAD", "WET, 1, 0.", "WET, 2, 0.",
-        "*DLOAD", f"ERING, GRAV, {g}, 0., -1., 0.", f"ECENTRE, GRAV, {g}, 0., -1., 0.",
+        # the point mass's weight as a load on its node: ccx 2.20's GRAV does not act on a MASS element in
+        # explicit dynamics (measured: a free fall of this body with GRAV on both sets fell at 0.516 g, the
+        # ring's share of the mass)
+        "*CLOAD", "WET, 1, 0.", "WET, 2, 0.", f"{centre}, 2, {-m_centre * g:.12g}",
+        "*DLOAD", f"ERING, GRAV, {g}, 0., -1., 0.",
         "*NODE FILE, FREQUENCY=100000", "U",
         "*END STEP"]
 print("\n".join(out))
