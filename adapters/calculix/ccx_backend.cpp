@@ -169,6 +169,10 @@ struct Shared {
   std::vector<int> hold_nodes;    ///< CalculiX node numbers of the set `hold`
   /// *RIGID BODY MPCs (wavestrike_ccx_mpcs): per rigid MPC, its node, ref node and rot node (1-based)
   std::vector<std::array<int, 3>> rigid_mpcs;
+  int mpcs = 0;                   ///< all of the deck's MPCs (rigid or not)
+  /// explicit dynamics' lumped mass per node and direction (mt per node, slot 0 unused), kg; empty: implicit,
+  /// or MPCs (their dependent dofs have no equation, so no mass of their own here)
+  std::vector<double> lumped_mass;
   /// the nodes of the bodies whose rot node is held, with their ref node: while held, such a node moves with
   /// its ref node (a fixed rotation: a fixed offset). ccx computes a body node's values inside the increment
   /// from its MPC, i.e. with that increment's rotation, before the hold resets the rot node.
@@ -367,7 +371,16 @@ class CcxBackend final : public structure::Backend {
     structure::Energies e;
     if (!g->has_energies || !g->energy) return e;
     e.internal = g->energy[0] / g->slab_thickness;
-    e.kinetic = g->energy[1] / g->slab_thickness;
+    // ccx's energy[1] is the consistent mass matrix's kinetic energy, while its explicit dynamics integrates
+    // with the lumped one (docs/notes/issue-14.md, Session 4): with the lumped masses of the integration
+    // (wavestrike_ccx_mass) the kinetic energy is (1/2) sum m v^2 over the dofs, the one that KE + IE conserves.
+    if (!g->lumped_mass.empty()) {
+      double ke = 0;
+      for (std::size_t k = 0; k < g->lumped_mass.size(); ++k) ke += 0.5 * g->lumped_mass[k] * g->veold[k] * g->veold[k];
+      e.kinetic = ke / g->slab_thickness;
+    } else {
+      e.kinetic = g->energy[1] / g->slab_thickness;
+    }
     if (g->allwk && std::all_of(g->expanded.begin(), g->expanded.end(), [](const auto& p) { return p[0] == 0; }))
       e.external_work = *g->allwk / g->slab_thickness;
     return e;
@@ -451,7 +464,8 @@ class CcxBackend final : public structure::Backend {
     s["shell_interface_nodes"] = std::count_if(g->expanded.begin(), g->expanded.end(), [](const auto& p) { return p[0] > 0; });
     if (g->has_energies) {
       const auto e = energies();
-      s["energies"] = {{"kinetic", e.kinetic}, {"internal", e.internal}};
+      s["energies"] = {{"kinetic", e.kinetic}, {"internal", e.internal},
+                       {"kinetic_from", g->lumped_mass.empty() ? "ccx energy[1] (consistent mass)" : "lumped masses"}};
     }
     return s;
   }
@@ -485,6 +499,7 @@ extern "C" void wavestrike_ccx_mpcs(ITG* nmpc, ITG* ipompc, ITG* nodempc, char* 
   if (!g) return;
   std::unique_lock lock(g->m);
   g->rigid_mpcs.clear();
+  g->mpcs = *nmpc;
   for (int i = 0; i < *nmpc; ++i) {
     if (std::strncmp(labmpc + 20 * i, "RIGID", 5) != 0) continue;
     int term = ipompc[i];  // (node, dof), (ref node, dof), (rot node, 1), ...
@@ -736,6 +751,16 @@ extern "C" void wavestrike_ccx_fext(double* fext, ITG* nactdof, ITG* mi) {
       for (int d = 0; d < 3; ++d)
         if (const ITG eq = nactdof[mt * (n - 1) + 1 + d]; eq > 0) fext[eq - 1] += 0.5 * g->force[3 * i + d];
   }
+}
+
+extern "C" void wavestrike_ccx_mass(double* adb, ITG* nactdof, ITG* mi, ITG* iexpl) {
+  if (!g || !g->set_up || !g->lumped_mass.empty()) return;
+  if (*iexpl <= 1 || g->mpcs > 0) return;
+  const int mt = mi[1] + 1;
+  g->lumped_mass.assign(static_cast<std::size_t>(mt) * g->nk, 0.0);
+  for (int n = 0; n < g->nk; ++n)
+    for (int d = 1; d <= 3; ++d)
+      if (const ITG eq = nactdof[mt * n + d]; eq > 0) g->lumped_mass[mt * n + d] = adb[eq - 1];
 }
 
 extern "C" void wavestrike_ccx_increment_end(double* theta, double* vold, double* veold, double* accold, double* sti,

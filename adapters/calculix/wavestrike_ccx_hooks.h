@@ -32,6 +32,9 @@ void wavestrike_ccx_forces(double *xforcact);
    direction to an equation): the held interface forces on the expanded nodes of interface shell nodes,
    which carry no *CLOAD (see ccx_backend.cpp). */
 void wavestrike_ccx_fext(double *fext, ITG *nactdof, ITG *mi);
+/* After the first mass matrix (mafillsm): adb, by equation, is explicit dynamics' lumped mass when
+   *iexpl > 1; the back end copies it per node and direction (nactdof) for the kinetic energy. */
+void wavestrike_ccx_mass(double *adb, ITG *nactdof, ITG *mi, ITG *iexpl);
 /* End of a converged increment: records the state (energy: ccx's internal, kinetic, contact and friction
    energies, allwk its external work, both computed when *nener == 1); at the window's end hands control to
    the runner and waits for the next window. */

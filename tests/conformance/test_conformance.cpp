@@ -365,14 +365,15 @@ std::vector<std::vector<double>> read_csv_rows(const std::string& file, int skip
 // the mass on the nodes, and every node moves at |v|). The explicit central difference conserves a
 // shadow energy, not this one exactly: the tolerance 1 % allows its O((omega h)^2) oscillation (here
 // omega h ~ 0.1); the run must also turn most of the energy into strain (a stalled block would pass).
-// A known shortfall, checked as such (docs/notes/issue-14.md, Session 4): the largest |KE + IE - E0| / E0 is
-// 0.671 (IE reaches 0.982 E0). ccx's energy[1] is the kinetic energy of the consistent mass matrix, a third of
-// the lumped one for this linear velocity field, while its explicit dynamics integrates with the lumped
-// masses. The test checks that KE + IE misses E0 by more than 10 % and prints |3 KE + IE - E0| / E0 beside it
-// (0.026: the diagnosis, up to the step's own error; the notes had 0.7 %, not reproduced, so it is not
-// asserted). When the hooks send the lumped kinetic energy (from ccx's mass vector) the check fails: then
-// KE + IE within 1 % of E0 becomes the check.
-TEST(CalculixEnergies, VibratingBlockKineticEnergyIsTheConsistentMassOneKnownShortfall) {
+// History (docs/notes/issue-14.md, Sessions 4 and 5): with ccx's own energy[1], the kinetic energy of the
+// consistent mass matrix (a third of the lumped one for this linear velocity field, while ccx's explicit
+// dynamics integrates with the lumped masses), the largest |KE + IE - E0| / E0 was 0.671. wavestrike-ccx now
+// computes the kinetic energy from the lumped masses ccx integrates with (hook wavestrike_ccx_mass: adb by
+// equation), and the conservation law is the check. The deck's ALPHA=0.: ccx's default alpha -0.05 makes its
+// explicit scheme's gamma 0.5 - alpha = 0.55 (nonlingeo.c), a numerically dissipative one (with it KE + IE fell
+// steadily, to 0.980 E0 at 0.2 s; largest |KE + IE - E0| / E0 0.026); alpha 0 is the central difference, whose
+// shadow energy this is (measured: 0.0067).
+TEST(CalculixEnergies, VibratingBlockConservesKineticPlusInternalEnergy) {
   const double mass = 2.0, v0 = 0.1;  // kg per metre, m/s
   const std::string d = test_dir("calculix_energies");
   const std::string deck = write_file(
@@ -385,7 +386,7 @@ TEST(CalculixEnergies, VibratingBlockKineticEnergyIsTheConsistentMassOneKnownSho
       "*MATERIAL, NAME=BLOCK\n*ELASTIC\n1.0e6, 0.3\n*DENSITY\n" + fmt_real(mass / 0.01) + "\n"
       "*SOLID SECTION, ELSET=EALL, MATERIAL=BLOCK\n*BOUNDARY\nNALL, 3, 3\n"
       "*INITIAL CONDITIONS, TYPE=VELOCITY\nUPPER, 2, " + fmt_real(v0) + "\nLOWER, 2, " + fmt_real(-v0) + "\n"
-      "*STEP, NLGEOM, INC=100000000\n*DYNAMIC, EXPLICIT\n1.0e-4, 1.0\n"
+      "*STEP, NLGEOM, INC=100000000\n*DYNAMIC, EXPLICIT, ALPHA=0.\n1.0e-4, 1.0\n"
       "*CLOAD\nNALL, 1, 0.\nNALL, 2, 0.\n*EL PRINT, ELSET=EALL, FREQUENCY=100000\nELSE, ELKE\n*END STEP\n");
   const std::string c = write_file(
       d + "/case.yaml", "name: conformance_calculix_energies\ndimension: 2\ngravity: [0, 0]\n"
@@ -398,20 +399,18 @@ TEST(CalculixEnergies, VibratingBlockKineticEnergyIsTheConsistentMassOneKnownSho
   ASSERT_GT(rows.size(), 100u);
   const double e0 = 0.5 * mass * v0 * v0;
   EXPECT_TRUE(std::isnan(rows.front()[1])) << "t = 0: before ccx's first increment its energies are unknown";
-  double worst = 0, worst_consistent = 0, most_internal = 0;
+  double worst = 0, most_internal = 0;
   for (std::size_t k = 1; k < rows.size(); ++k) {
     const auto& row = rows[k];
     ASSERT_EQ(row.size(), 4u);
     EXPECT_TRUE(std::isfinite(row[1]) && std::isfinite(row[2])) << "t = " << row[0];
+    EXPECT_NEAR(row[1] + row[2], e0, 0.01 * e0) << "t = " << row[0];
     worst = std::max(worst, std::abs(row[1] + row[2] - e0) / e0);
-    worst_consistent = std::max(worst_consistent, std::abs(3 * row[1] + row[2] - e0) / e0);
     most_internal = std::max(most_internal, row[2] / e0);
   }
-  EXPECT_GT(worst, 0.10) << "the known shortfall is gone: KE + IE is within 10 % of E0; make it the check";
   EXPECT_GE(most_internal, 0.5) << "the block must vibrate (strain energy up to most of the initial energy)";
   std::printf("[calculix] vibrating block: %zu samples to t = %.3g s, largest |KE + IE - E0| / E0 = %.3g, "
-              "|3 KE + IE - E0| / E0 = %.3g, largest IE / E0 = %.3f (E0 = %.4g J/m)\n", rows.size(), rows.back()[0],
-              worst, worst_consistent, most_internal, e0);
+              "largest IE / E0 = %.3f (E0 = %.4g J/m)\n", rows.size(), rows.back()[0], worst, most_internal, e0);
 }
 
 // Shells on the interface: a free square S4R plate (0.4 m x 0.4 m, 4 x 4 elements, t = 0.02 m, rho 1000;
