@@ -4,9 +4,10 @@
   * final_angle_deg: |tilt| at the end of the transient, 45 +- 2 deg (FORMULAS.md 5.1: the stable tilt of a
     floating square of density ratio 0.5; Campbell & Vignjevic 4.1);
   * final_angular_velocity: |d tilt / dt| over the last output interval < 1e-3 rad/s = 0.0573 deg/s.
-Also printed (not a target): the centre's height at the end of the relaxation against Archimedes' 0.29167 m
-(draft a/2 = 50 mm below a water level of (0.17 + 0.005) m^2 / 0.6 m, the tank's water area plus the
-displaced half of the float's, incompressible).
+Also printed (not a target): the centre's height at the end of the relaxation against Archimedes' 0.3 m
+(draft a/2 = 50 mm below a water level of (0.175 + 0.005) m^2 / 0.6 m = 0.3 m: the case's water, the box
+0.6 x 0.3 m less the float's 0.1 x 0.05 m below y = 0.3, plus the displaced half of the float, incompressible;
+the float starts there).
 The tilt comes from OUT/fe/interface.csv (every interface node's position at the output times; the phase
 clock restarts at 0 when the transient starts): the least-squares rotation of the outline about its
 centroid from the relaxed state (2D Kabsch: atan2(sum r0 x r, sum r0 . r)).
@@ -22,7 +23,7 @@ import numpy as np
 
 ANGLE, ANGLE_TOL = 45.0, 2.0  # deg
 OMEGA_MAX = 0.0573  # deg/s
-Y_ARCHIMEDES = 0.175 / 0.6
+Y_ARCHIMEDES = (0.175 + 0.005) / 0.6
 
 ap = argparse.ArgumentParser()
 ap.add_argument("out")
