@@ -68,12 +68,31 @@ struct CcxCase {
   std::string interface;  ///< the node set's name, upper case (CalculiX's names are)
   int dim = 3;
   bool energies = false;  ///< the deck asks for energy output (*EL PRINT / *EL FILE with ELSE, ELKE or ENER)
+  /// The coupled relaxation (structure.relaxation): ccx has no dynamic relaxation of its own, so wavestrike-ccx
+  /// damps every node's velocities by exp(-c dt) after each increment of a relaxation window (v' = -c v,
+  /// wavestrike-fe's relaxation damping; for a rigid body a uniform scaling keeps the velocity field rigid)
+  /// and, while the coupler's relaxation constraints act (coupling.relaxation.constraints), holds the
+  /// displacements of the node set `hold` where they were (velocities zero): for a
+  /// *RIGID BODY its ROT NODE, i.e. no rotation.
+  double relaxation_damping = 10.0;  ///< 1/s (wavestrike-fe's default)
+  std::string hold;                  ///< node set, upper case; empty: none
 
   static CcxCase load(const std::string& file) {
     const auto root = common::CaseNode::load_file(file);
     const auto s = root.map("structure");
-    s.allow_keys({"backend", "deck", "interface"});
+    s.allow_keys({"backend", "deck", "interface", "relaxation"});
     CcxCase c;
+    if (const auto r = s.optional_map("relaxation")) {
+      r->allow_keys({"damping", "hold"});
+      c.relaxation_damping = r->real_or("damping", c.relaxation_damping, common::Bounds::positive());
+      c.hold = upper(r->text_or("hold", ""));
+    }
+    // The coupler's relaxation constraints must mean something here: a held node set.
+    if (const auto cp = root.optional_map("coupling"))
+      if (const auto cr = cp->optional_map("relaxation"))
+        if (cr->text_or("constraints", "none") != "none" && c.hold.empty())
+          cr->fail("constraints", "wavestrike-ccx holds a node set during the relaxation: name it in "
+                                  "structure.relaxation.hold (a *RIGID BODY's ROT NODE set for no_rotation)");
     c.dim = static_cast<int>(root.integer_or("dimension", 3, common::Bounds::closed(2, 3)));
     fs::path deck = s.text("deck");
     if (deck.is_relative()) deck = fs::absolute(fs::path(file).parent_path() / deck);
@@ -84,7 +103,7 @@ struct CcxCase {
     c.interface = upper(s.text("interface"));
     if (c.interface.empty() || c.interface.size() > 80) s.fail("interface", "a node set name of 1 to 80 characters");
     // What can be seen without running ccx: the set and a *DYNAMIC step (names and keywords are case-free).
-    bool has_set = false, has_dynamic = false, in_el_output = false;
+    bool has_set = false, has_hold = false, has_dynamic = false, in_el_output = false;
     std::string line;
     while (std::getline(in, line)) {
       std::string u = upper(line);
@@ -98,8 +117,12 @@ struct CcxCase {
           if (key == "ELSE" || key == "ELKE" || key == "ENER") c.energies = true;
       }
       if ((u.rfind("*NSET", 0) == 0 || u.rfind("*NODE", 0) == 0) && (u + ",").find("NSET=" + c.interface + ",") != std::string::npos) has_set = true;
+      if (!c.hold.empty() && (u.rfind("*NSET", 0) == 0 || u.rfind("*NODE", 0) == 0) &&
+          (u + ",").find("NSET=" + c.hold + ",") != std::string::npos)
+        has_hold = true;
       if (u.rfind("*DYNAMIC", 0) == 0) has_dynamic = true;
     }
+    if (!c.hold.empty() && !has_hold) s.map("relaxation").fail("hold", "the deck " + c.deck + " defines no *NSET, NSET=" + c.hold);
     if (!has_set) s.fail("interface", "the deck " + c.deck + " defines no *NSET, NSET=" + c.interface);
     if (!has_dynamic) s.fail("deck", c.deck + " has no *DYNAMIC step (the coupling hooks are in ccx's nonlinear dynamic loop)");
     return c;
@@ -140,6 +163,23 @@ struct Shared {
   std::size_t next_sub = 0;
   bool ends_sub_step = false;     ///< the running increment ends on sub_end[next_sub]
   std::vector<double> resume_accold;  ///< a restart's accelerations, put back at the first increment
+  // The coupled relaxation (CcxCase::relaxation_damping, hold).
+  bool relaxing = false;          ///< the window ccx runs is a relaxation window: damp the velocities
+  bool holding = false;           ///< ... with the relaxation constraints: hold the set `hold`
+  std::vector<int> hold_nodes;    ///< CalculiX node numbers of the set `hold`
+  /// *RIGID BODY MPCs (wavestrike_ccx_mpcs): per rigid MPC, its node, ref node and rot node (1-based)
+  std::vector<std::array<int, 3>> rigid_mpcs;
+  int mpcs = 0;                   ///< all of the deck's MPCs (rigid or not)
+  /// explicit dynamics' lumped mass per node and direction (mt per node, slot 0 unused), kg; empty: implicit,
+  /// or MPCs (their dependent dofs have no equation, so no mass of their own here)
+  std::vector<double> lumped_mass;
+  /// the nodes of the bodies whose rot node is held, with their ref node: while held, such a node moves with
+  /// its ref node (a fixed rotation: a fixed offset). ccx computes a body node's values inside the increment
+  /// from its MPC, i.e. with that increment's rotation, before the hold resets the rot node.
+  std::vector<std::array<int, 2>> held_body;
+  std::vector<double> held_u;     ///< displacements (3 per node) when the hold began: the set, then held_body
+  double increment_s = 0;         ///< the running increment's length, s
+  double phase_start_s = 0;       ///< the step time (theta * tper) at which the current phase's clock is 0
   long long increments = 0;
   double ccx_wall_s = 0;          ///< wall time ccx ran (its share of the job)
 };
@@ -269,8 +309,18 @@ class CcxBackend final : public structure::Backend {
 
   double stable_time_step() override { return g->stable_dt; }
 
+  /// on: the windows that follow are damped (advance() reads the window's phase and constraints). off:
+  /// the relaxation's end: every velocity to zero (ccx's explicit state keeps its accelerations, those of
+  /// the current loads), the hold released, the phase clock back to 0 while ccx's step clock goes on.
   void set_relaxation(bool on) override {
-    if (on) throw structure::Failure("wavestrike-ccx has no dynamic relaxation (give the case no relaxation phase)");
+    std::unique_lock lock(g->m);
+    g->relaxing = on;
+    if (on) return;
+    g->holding = false;
+    g->held_u.clear();
+    std::fill(g->veold, g->veold + static_cast<std::size_t>(g->mt) * g->nk, 0.0);
+    g->phase_start_s += common::SimClock::seconds(ticks_);
+    ticks_ = 0;
   }
 
   void advance(const structure::Window& w, std::span<const double> f) override {
@@ -282,8 +332,19 @@ class CcxBackend final : public structure::Backend {
     for (std::size_t k = 0; k < ng; ++k)
       for (std::size_t i = g->group[k]; i < g->group[k + 1]; ++i)
         for (int d = 0; d < 3; ++d) g->force[3 * i + d] = d < dim ? f[k * dim + d] * g->share[k] : 0.0;
+    g->relaxing = w.phase == structure::Phase::relaxation;
+    if (w.constraints_active && !g->holding) {  // the hold begins: the set stays at its displacements now
+      if (g->hold_nodes.empty()) throw structure::Failure("relaxation constraints act but structure.relaxation.hold names no set");
+      g->held_u.clear();
+      for (int n : g->hold_nodes)
+        for (int d = 0; d < 3; ++d) g->held_u.push_back(g->vold[g->mt * (n - 1) + 1 + d]);
+      for (const auto& [n, ref] : g->held_body)
+        for (int d = 0; d < 3; ++d) g->held_u.push_back(g->vold[g->mt * (n - 1) + 1 + d] - g->vold[g->mt * (ref - 1) + 1 + d]);
+    }
+    g->holding = w.constraints_active;
     g->sub_end.clear();
-    for (int k = 0; k < w.n_sub; ++k) g->sub_end.push_back(common::SimClock::seconds(w.sub_step_end_ticks(k + 1)));
+    for (int k = 0; k < w.n_sub; ++k)
+      g->sub_end.push_back(g->phase_start_s + common::SimClock::seconds(w.sub_step_end_ticks(k + 1)));
     g->next_sub = 0;
     const auto t0 = std::chrono::steady_clock::now();
     g->ccx_turn = true;
@@ -310,7 +371,16 @@ class CcxBackend final : public structure::Backend {
     structure::Energies e;
     if (!g->has_energies || !g->energy) return e;
     e.internal = g->energy[0] / g->slab_thickness;
-    e.kinetic = g->energy[1] / g->slab_thickness;
+    // ccx's energy[1] is the consistent mass matrix's kinetic energy, while its explicit dynamics integrates
+    // with the lumped one (docs/notes/issue-14.md, Session 4): with the lumped masses of the integration
+    // (wavestrike_ccx_mass) the kinetic energy is (1/2) sum m v^2 over the dofs, the one that KE + IE conserves.
+    if (!g->lumped_mass.empty()) {
+      double ke = 0;
+      for (std::size_t k = 0; k < g->lumped_mass.size(); ++k) ke += 0.5 * g->lumped_mass[k] * g->veold[k] * g->veold[k];
+      e.kinetic = ke / g->slab_thickness;
+    } else {
+      e.kinetic = g->energy[1] / g->slab_thickness;
+    }
     if (g->allwk && std::all_of(g->expanded.begin(), g->expanded.end(), [](const auto& p) { return p[0] == 0; }))
       e.external_work = *g->allwk / g->slab_thickness;
     return e;
@@ -334,8 +404,13 @@ class CcxBackend final : public structure::Backend {
     restore("sti", g->sti, 6ull * g->mi0 * g->ne);
     if (g->nstate > 0) restore("xstate", g->xstate, static_cast<std::size_t>(g->nstate) * g->mi0 * g->ne);
     ticks_ = d.integer_array("clock").at(0);
-    *g->theta_at_setup = common::SimClock::seconds(ticks_) / g->tper;
-    return structure::Phase::transient;
+    g->phase_start_s = d.real_array("phase_start_s").at(0);
+    g->held_u = d.reals.count("held_u") ? d.reals.at("held_u") : std::vector<double>{};
+    g->holding = !g->held_u.empty();
+    const bool relaxation = d.text("phase") == "relaxation";
+    g->relaxing = relaxation;
+    *g->theta_at_setup = (g->phase_start_s + common::SimClock::seconds(ticks_)) / g->tper;
+    return relaxation ? structure::Phase::relaxation : structure::Phase::transient;
   }
   void write_restart(const std::string& file) override {
     common::RestartData d;
@@ -346,6 +421,9 @@ class CcxBackend final : public structure::Backend {
     d.reals["sti"].assign(g->sti, g->sti + 6ull * g->mi0 * g->ne);
     if (g->nstate > 0) d.reals["xstate"].assign(g->xstate, g->xstate + static_cast<std::size_t>(g->nstate) * g->mi0 * g->ne);
     d.integers["clock"] = {ticks_};
+    d.reals["phase_start_s"] = {g->phase_start_s};
+    if (g->holding) d.reals["held_u"] = g->held_u;
+    d.texts["phase"] = g->relaxing ? "relaxation" : "transient";
     d.texts["program"] = "wavestrike-ccx";
     d.texts["deck"] = g->cfg.deck;
     d.write(file);
@@ -386,7 +464,8 @@ class CcxBackend final : public structure::Backend {
     s["shell_interface_nodes"] = std::count_if(g->expanded.begin(), g->expanded.end(), [](const auto& p) { return p[0] > 0; });
     if (g->has_energies) {
       const auto e = energies();
-      s["energies"] = {{"kinetic", e.kinetic}, {"internal", e.internal}};
+      s["energies"] = {{"kinetic", e.kinetic}, {"internal", e.internal},
+                       {"kinetic_from", g->lumped_mass.empty() ? "ccx energy[1] (consistent mass)" : "lumped masses"}};
     }
     return s;
   }
@@ -416,6 +495,23 @@ class CcxBackend final : public structure::Backend {
 
 // ---- the hooks (ccx thread) ----
 
+extern "C" void wavestrike_ccx_mpcs(ITG* nmpc, ITG* ipompc, ITG* nodempc, char* labmpc) {
+  if (!g) return;
+  std::unique_lock lock(g->m);
+  g->rigid_mpcs.clear();
+  g->mpcs = *nmpc;
+  for (int i = 0; i < *nmpc; ++i) {
+    if (std::strncmp(labmpc + 20 * i, "RIGID", 5) != 0) continue;
+    int term = ipompc[i];  // (node, dof), (ref node, dof), (rot node, 1), ...
+    int t[3] = {0, 0, 0};
+    for (int k = 0; k < 3 && term > 0; ++k) {
+      t[k] = nodempc[3 * (term - 1)];
+      term = nodempc[3 * (term - 1) + 2];
+    }
+    if (t[2] > 0) g->rigid_mpcs.push_back({t[0], t[1], t[2]});
+  }
+}
+
 extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, char* lakon, ITG* ne, char* set, ITG* nset,
                                      ITG* istartset, ITG* iendset, ITG* ialset, ITG* nodeforc, ITG* ndirforc, ITG* nforc,
                                      double* xforcact, double* vold, double* veold, double* accold, ITG* mi, double* tinc,
@@ -443,6 +539,29 @@ extern "C" void wavestrike_ccx_setup(double* co, ITG* nk, ITG* kon, ITG* ipkon, 
   std::sort(members.begin(), members.end());
   members.erase(std::unique(members.begin(), members.end()), members.end());
   if (members.empty()) ccx_fail(lock, "the node set " + name + " is empty");
+  g->hold_nodes.clear();
+  if (!g->cfg.hold.empty()) {
+    int h = -1;
+    for (int i = 0; i < *nset; ++i) {
+      std::string n(set + 81 * i, 81);
+      n = n.substr(0, n.find_last_not_of(" \0", std::string::npos, 2) + 1);
+      if (n == g->cfg.hold + "N") h = i;
+    }
+    if (h < 0) ccx_fail(lock, "the deck has no node set " + g->cfg.hold + " (structure.relaxation.hold)");
+    for (int j = istartset[h] - 1; j < iendset[h]; ++j) {
+      if (ialset[j] > 0) g->hold_nodes.push_back(ialset[j]);
+      else
+        for (int n = ialset[j - 2] - ialset[j]; n < ialset[j - 1]; n -= ialset[j]) g->hold_nodes.push_back(n);
+    }
+    if (g->hold_nodes.empty()) ccx_fail(lock, "the node set " + g->cfg.hold + " (structure.relaxation.hold) is empty");
+  }
+  g->held_body.clear();
+  {
+    std::map<int, int> ref_of;  // body node -> its ref node, for bodies whose rot node is held
+    for (const auto& [node, ref, rot] : g->rigid_mpcs)
+      if (std::find(g->hold_nodes.begin(), g->hold_nodes.end(), rot) != g->hold_nodes.end()) ref_of[node] = ref;
+    for (const auto& [node, ref] : ref_of) g->held_body.push_back({node, ref});
+  }
   std::map<int, std::size_t> index;  // node -> member
   for (std::size_t i = 0; i < members.size(); ++i) index[members[i]] = i;
 
@@ -609,6 +728,7 @@ extern "C" void wavestrike_ccx_increment_start(double* theta, double* dtheta, do
   }
   g->ends_sub_step = *iexpl > 1 || *dtheta >= remaining * (1 - 1e-12);
   if (g->ends_sub_step) *dtheta = remaining;
+  g->increment_s = *dtheta * *tper;
   (void)icutb;
 }
 
@@ -633,6 +753,16 @@ extern "C" void wavestrike_ccx_fext(double* fext, ITG* nactdof, ITG* mi) {
   }
 }
 
+extern "C" void wavestrike_ccx_mass(double* adb, ITG* nactdof, ITG* mi, ITG* iexpl) {
+  if (!g || !g->set_up || !g->lumped_mass.empty()) return;
+  if (*iexpl <= 1 || g->mpcs > 0) return;
+  const int mt = mi[1] + 1;
+  g->lumped_mass.assign(static_cast<std::size_t>(mt) * g->nk, 0.0);
+  for (int n = 0; n < g->nk; ++n)
+    for (int d = 1; d <= 3; ++d)
+      if (const ITG eq = nactdof[mt * n + d]; eq > 0) g->lumped_mass[mt * n + d] = adb[eq - 1];
+}
+
 extern "C" void wavestrike_ccx_increment_end(double* theta, double* vold, double* veold, double* accold, double* sti,
                                              double* xstate, double* energy, double* allwk, ITG* nener) {
   if (!g || !g->set_up) return;
@@ -641,6 +771,28 @@ extern "C" void wavestrike_ccx_increment_end(double* theta, double* vold, double
   g->allwk = allwk;
   g->has_energies = *nener == 1;
   ++g->increments;
+  if (g->relaxing) {  // the coupled relaxation (CcxCase::relaxation_damping): v' = -c v over the increment
+    const double f = std::exp(-g->cfg.relaxation_damping * g->increment_s);
+    for (int n = 0; n < g->nk; ++n)
+      for (int d = 1; d <= 3; ++d) veold[g->mt * n + d] *= f;
+  }
+  // The relaxation constraints: the set `hold` stays where it was (displacement and velocity; its
+  // acceleration stays the one ccx computed under the current loads, so that the release starts the
+  // explicit scheme, v += h ((1 - gamma) a_old + gamma a_new), from the right a_old).
+  if (g->holding) {
+    for (std::size_t i = 0; i < g->hold_nodes.size(); ++i)
+      for (int d = 0; d < 3; ++d) {
+        const int k = g->mt * (g->hold_nodes[i] - 1) + 1 + d;
+        vold[k] = g->held_u[3 * i + d], veold[k] = 0.0;
+      }
+    // a held rot node's body: each node translates with its ref node, at its offset from the hold's start
+    const std::size_t o = 3 * g->hold_nodes.size();
+    for (std::size_t i = 0; i < g->held_body.size(); ++i)
+      for (int d = 0; d < 3; ++d) {
+        const int k = g->mt * (g->held_body[i][0] - 1) + 1 + d, r = g->mt * (g->held_body[i][1] - 1) + 1 + d;
+        vold[k] = vold[r] + g->held_u[o + 3 * i + d], veold[k] = veold[r];
+      }
+  }
   if (!g->ends_sub_step) return;
   *theta = g->sub_end[g->next_sub] / g->tper;  // the sub-step end itself (the sum of increments rounds)
   if (++g->next_sub == g->sub_end.size()) hand_to_runner(lock);

@@ -9,6 +9,11 @@
 extern "C" {
 #endif
 
+/* Just before wavestrike_ccx_setup: the deck's MPCs (ipompc: each MPC's first term, 1-based into nodempc's
+   triples node, dof, next; labmpc 20 characters each). A *RIGID BODY is one 'RIGID' MPC per node and
+   direction, terms (node, dof), (ref node, dof), (rot node, 1..3), ... (rigidmpc.f): the back end keeps the
+   node -> ref node pairs of the bodies whose rot node it holds during a relaxation. */
+void wavestrike_ccx_mpcs(ITG *nmpc, ITG *ipompc, ITG *nodempc, char *labmpc);
 /* Before the step's initial acceleration (and the first mass matrix): finds the interface node set,
    maps it onto the deck's *CLOAD entries, publishes the interface and the stable increment *tinc (ccx's
    Courant estimate in explicit dynamics), then waits for the first window and writes its forces into
@@ -27,6 +32,9 @@ void wavestrike_ccx_forces(double *xforcact);
    direction to an equation): the held interface forces on the expanded nodes of interface shell nodes,
    which carry no *CLOAD (see ccx_backend.cpp). */
 void wavestrike_ccx_fext(double *fext, ITG *nactdof, ITG *mi);
+/* After the first mass matrix (mafillsm): adb, by equation, is explicit dynamics' lumped mass when
+   *iexpl > 1; the back end copies it per node and direction (nactdof) for the kinetic energy. */
+void wavestrike_ccx_mass(double *adb, ITG *nactdof, ITG *mi, ITG *iexpl);
 /* End of a converged increment: records the state (energy: ccx's internal, kinetic, contact and friction
    energies, allwk its external work, both computed when *nener == 1); at the window's end hands control to
    the runner and waits for the next window. */
