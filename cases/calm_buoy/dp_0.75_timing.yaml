@@ -130,4 +130,6 @@ structure:
 coupling:
   n_sub: auto
   relaxation: {duration: 0.5, constraints: no_rotation}
+  # a resumable state (wavestrike run --resume) every 2 s of the transient: the dp 1.5 m run takes hours
+  restart_interval: 2.0
   window_timeout_s: 600
