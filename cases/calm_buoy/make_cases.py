@@ -166,6 +166,11 @@ coupling:
 def main():
     with open(os.path.join(HERE, "case.yaml"), "w") as f:
         f.write(case(1.5, 60.0, "calm_buoy"))
+    # case.yaml with a 10 s relaxation (session 4's first run): the whole job (10 + 60 s) fits the few hours a
+    # session has on the loaded machine, where case.yaml's 30 + 60 s does not (docs/notes/issue-13.md, Session 5)
+    with open(os.path.join(HERE, "relaxation_10s.yaml"), "w") as f:
+        f.write(case(1.5, 60.0, "calm_buoy_relaxation_10s", relaxation=10.0,
+                     timing_note="\n# case.yaml with a 10 s relaxation instead of 30 s (docs/notes/issue-13.md, Session 5)."))
     with open(os.path.join(HERE, "dp_0.75.yaml"), "w") as f:
         f.write(case(0.75, 60.0, "calm_buoy_dp_0.75"))
     # the timing run of dp 0.75 m: 0.5 s of relaxation and 0.5 s of the transient, output every 0.25 s (a coupled
