@@ -157,6 +157,12 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     sim->write_fields();
   }
 
+  // time.fields_interval: the particle fields at the first output window at or after each of its multiples,
+  // and at each phase's end (both phases' clocks start at 0). Every output window wrote them before, 5-50x the
+  // key in every coupled case (cases/calm_buoy: 17.7 MB every 0.1 s; docs/notes/issue-13.md, Session 5).
+  const std::int64_t fields_ticks = std::max<std::int64_t>(1, common::SimClock::to_ticks_nearest(c.fields_interval));
+  auto next_fields_after = [&](std::int64_t t) { return (t / fields_ticks + 1) * fields_ticks; };
+  std::int64_t next_fields = root ? next_fields_after(solver->clock().ticks()) : 0;  // the simulation is rank 0's
   ThreadTuner tuner(omp_get_max_threads(), opt.threads_min > 0 ? opt.threads_min : omp_get_max_threads());
   Phase phase = setup.relaxation_ticks > 0 && !opt.restart ? Phase::relaxation : Phase::transient;
   if (root && phase == Phase::relaxation) solver->set_damping(c.relaxation.damping);
@@ -226,6 +232,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     if (st->phase != phase) {  // relaxation ended: the fluid starts the transient at rest, at t = 0
       phase = st->phase;
       if (root) solver->reset_after_relaxation();
+      next_fields = fields_ticks;
       tuner.remeasure();
     }
     if (root) {
@@ -308,7 +315,10 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
       sim->write_restart("failed");
       part.abort(fmt::format("t = {:.6g} s: {} (particle {} at {})", f.t, f.what(), f.particle, f.where));
     }
-    if (w.write_output) sim->write_fields();
+    if (w.write_output && (w.ends_phase || solver->clock().ticks() >= next_fields)) {
+      sim->write_fields();
+      next_fields = next_fields_after(solver->clock().ticks());
+    }
     if (w.write_restart && phase == Phase::relaxation) {
       sim->write_restart("relaxed");  // relaxed.h5 and restart.h5
     } else if (w.write_restart) {  // periodic, in the transient: a resumable state (wavestrike run --resume)

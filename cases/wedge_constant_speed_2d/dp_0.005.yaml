@@ -11,7 +11,7 @@ gravity: [0, -9.81]
 time:
   end: 0.04
   output_interval: 0.0005
-  fields_interval: 0.0025
+  fields_interval: 0.0005  # every output time: the half-width is measured in every field frame (61 in 0.01-0.04 s; docs/notes/issue-12.md)
 fluid:
   density: 1000
   sound_speed: 90          # about 10 x the spray root's speed, (pi/2) V / tan(beta) = 8.6 m/s

@@ -53,6 +53,16 @@ TEST(RealSph, WallPushedIntoStillWaterFeelsHydrostaticThenGrowingForce) {
   const auto s = read_json(dir + "/out/summary.json");
   EXPECT_EQ(s["status"], "ok");
   EXPECT_EQ(s["participants"]["sph"], "ok");
+  // The particle fields every time.fields_interval (0.025 s), not at every output time (0.005 s): the start's
+  // frame and one at each multiple to 0.3 s, at the case's times (output windows land on them exactly).
+  std::ifstream xdmf(dir + "/out/sph/particles.xdmf");
+  const std::string frames((std::istreambuf_iterator<char>(xdmf)), std::istreambuf_iterator<char>());
+  const std::regex time_value(R"re(<Time Value="([^"]+)")re");
+  std::vector<double> frame_t;
+  for (auto it = std::sregex_iterator(frames.begin(), frames.end(), time_value); it != std::sregex_iterator(); ++it)
+    frame_t.push_back(std::stod((*it)[1]));
+  ASSERT_EQ(frame_t.size(), 13u) << frames.substr(0, 2000);
+  for (std::size_t k = 0; k < frame_t.size(); ++k) EXPECT_NEAR(frame_t[k], 0.025 * k, 1e-9) << "frame " << k;
 }
 
 TEST(RealSph, FluidMomentumChangeEqualsImpulse) {
