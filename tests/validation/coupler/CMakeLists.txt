@@ -248,7 +248,9 @@ foreach(figure draft_error:0.01 fairlead_tension_error:0.02 particles_through_st
 endforeach()
 # Measured at dp 1.5 m (session 4, a 10 s relaxation): draft -11.7 % (3.237 m against 3.667 m), the contact
 # layer's stand-off as in calm_buoy_2d: an expected failure on the analysis' FAIL line. Fairlead tensions met
-# (-0.26 %); particles through the buoy not yet measured (that run had no 3D facets).
+# (-0.26 %); particles through the buoy not yet measured (that run had no 3D facets). Session 5 (relaxation_10s.yaml,
+# the same scene with a 10 s relaxation, this branch's binaries): draft -11.707 %, tensions -0.22 %, and 0 particles
+# through in the relaxation and the transient's first seconds; this test's own run (30 + 60 s) has not been run to its end.
 set_tests_properties(coupled_calm_buoy_draft_error PROPERTIES PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
 
 # Issue 12: the helicopter sub-floor drop (cases/subfloor_drop/dp_0.05.yaml, quarter model, 600 kg at 7.95
