@@ -249,7 +249,7 @@ endforeach()
 # Measured at dp 1.5 m (session 4, a 10 s relaxation): draft -11.7 % (3.237 m against 3.667 m), the contact
 # layer's stand-off as in calm_buoy_2d: an expected failure on the analysis' FAIL line. Fairlead tensions met
 # (-0.26 %); particles through the buoy not yet measured (that run had no 3D facets). Session 5 (relaxation_10s.yaml,
-# the same scene with a 10 s relaxation, this branch's binaries): draft -11.707 %, tensions -0.22 %, and 0 particles
+# the same scene with a 10 s relaxation, this branch's binaries): draft -11.676 %, tensions -0.33 %, and 0 particles
 # through in the relaxation and the transient's first seconds; this test's own run (30 + 60 s) has not been run to its end.
 set_tests_properties(coupled_calm_buoy_draft_error PROPERTIES PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
 
