@@ -5,12 +5,15 @@ the largest effective plastic strain, the particles through the structure, the F
 momentum check (the trolley's change of momentum against the impulse of the water and gravity).
 
   /usr/bin/python3 scripts/subfloor_analysis.py RUN_DIR [--max-energy-error 0.02] [--compare RUN_DIR2 ...]
+      [--plastic-location]
 
 Writes RUN_DIR/subfloor_metrics.json, RUN_DIR/trolley_acceleration.csv (t, raw, cfc180) and
 RUN_DIR/trolley_acceleration.png; prints one PASS/FAIL line per checked metric and exits 1 if one fails
 (2 on a missing or malformed input). With --compare, also a PNG of the filtered accelerations of all runs
 (RUN_DIR/trolley_acceleration_compare.png) and the peak difference of the last two (the paper: the finer
-two spacings agree).
+two spacings agree). With --plastic-location, where the plastic strain is (fe/shells.h5): on the keel beam-frame
+joints and the skin's attachment lines, where the paper's test article failed (checks
+plastic_strain_lines_to_elsewhere and max_plastic_strain_on_line_or_joint).
 """
 import argparse
 import json
@@ -56,6 +59,47 @@ def trolley_series(run):
     az = rows[:, names.index("trolley_az")]
     vz = rows[:, names.index("trolley_vz")]
     return t, az, vz, names, rows
+
+
+def plastic_strain_location(run):
+    """Where the effective plastic strain is, in the last frame of fe/shells.h5: the paper's test article failed
+    at the keel beam-frame joints and along the skin's attachment lines (its riveted lines to the keel and
+    frames). The lines come from the mesh itself: a shell's part is told by its normal in the reference
+    geometry (skin: z, keel: y, frames: x); an attachment-line shell has an edge on a node line that the skin
+    shares with a web, a joint shell a node that a keel and a frame share. Returns the mean strain of those
+    shells against that of all others, and whether the largest strain lies on one of them."""
+    import h5py
+    path = os.path.join(run, "fe", "shells.h5")
+    if not os.path.exists(path):
+        fail_input(f"{path}: missing")
+    os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+    with h5py.File(path, "r") as h5:
+        last = sorted(k for k in h5.keys() if k.startswith("frame_"))[-1]
+        g = h5[last]
+        x0 = g["points"][...] - g["displacement"][...]
+        cells = g["cells"][...].astype(int)
+        eps = g["cell_effective_plastic_strain"][...].reshape(-1)
+    q = x0[cells]  # (shells, 4, 3)
+    normal = np.cross(q[:, 2] - q[:, 0], q[:, 3] - q[:, 1])
+    part = np.argmax(np.abs(normal), axis=1)  # 0: frame (normal x), 1: keel (normal y), 2: skin (normal z)
+    nodes_of = [set(cells[part == k].reshape(-1).tolist()) for k in range(3)]
+    line = (nodes_of[2] & (nodes_of[0] | nodes_of[1]))   # the skin's attachment lines to the webs
+    joint = nodes_of[0] & nodes_of[1]                     # keel-frame joints (their whole height)
+    on_line = np.array([sum(n in line for n in c) >= 2 for c in cells])
+    at_joint = np.array([any(n in joint for n in c) for c in cells])
+    sel = on_line | at_joint
+    k = int(np.argmax(eps))
+    mean_sel = float(np.mean(eps[sel])) if sel.any() else 0.0
+    mean_rest = float(np.mean(eps[~sel])) if (~sel).any() else 0.0
+    where = ["frame", "keel", "skin"][part[k]]
+    centre = q[k].mean(axis=0)
+    return {"frame": last, "shells_on_lines_or_joints": int(sel.sum()), "shells_elsewhere": int((~sel).sum()),
+            "mean_on_lines_or_joints": mean_sel, "mean_elsewhere": mean_rest,
+            "lines_to_elsewhere_ratio": mean_sel / mean_rest if mean_rest > 0 else float("inf"),
+            "max": float(eps[k]), "max_part": where, "max_centre_m": [float(v) for v in centre],
+            "max_on_line_or_joint": bool(sel[k]),
+            "max_elsewhere": float(np.max(eps[~sel])) if (~sel).any() else 0.0,
+            "max_on_lines_or_joints": float(np.max(eps[sel])) if sel.any() else 0.0}
 
 
 def analyse(run, cfc=180.0):
@@ -108,6 +152,8 @@ def main(argv=None):
     ap.add_argument("--compare", nargs="*", default=[], help="further run folders (other spacings) to plot")
     ap.add_argument("--max-peak-difference", type=float, default=0.10,
                     help="with --compare: the last two runs' filtered peaks within this fraction")
+    ap.add_argument("--plastic-location", action="store_true",
+                    help="also check where the plastic strain is (fe/shells.h5, last frame): joints and attachment lines")
     a = ap.parse_args(argv)
     t, az, azf, m = analyse(a.run)
     with open(os.path.join(a.run, "trolley_acceleration.csv"), "w") as fh:
@@ -136,6 +182,17 @@ def main(argv=None):
                    if not m["eroded_shells"] else "(skin eroded: reported, not checked)"))
     if m["eroded_shells"]:
         checks[-1] = ("particles_through_structure", pts, True, "skin eroded: reported, not checked")
+    if a.plastic_location:
+        loc = plastic_strain_location(a.run)
+        m["plastic_strain_location"] = loc
+        print(f"plastic strain ({loc['frame']}): mean {loc['mean_on_lines_or_joints']:.4g} on {loc['shells_on_lines_or_joints']} "
+              f"attachment-line and joint shells, {loc['mean_elsewhere']:.4g} on {loc['shells_elsewhere']} others; largest "
+              f"{loc['max']:.4g} ({loc['max_part']}, centre {', '.join(f'{v:.3f}' for v in loc['max_centre_m'])} m), "
+              f"largest elsewhere {loc['max_elsewhere']:.4g}")
+        checks.append(("plastic_strain_lines_to_elsewhere", loc["lines_to_elsewhere_ratio"],
+                       loc["lines_to_elsewhere_ratio"] > 1.0, "> 1: more plastic strain along the joints and attachment lines"))
+        checks.append(("max_plastic_strain_on_line_or_joint", loc["max_on_line_or_joint"], loc["max_on_line_or_joint"],
+                       "the largest strain at a keel-frame joint or a skin attachment line"))
     if a.compare:
         runs = [a.run] + a.compare
         fig, ax = plt.subplots(figsize=(8, 4.5))

@@ -8,6 +8,7 @@ add_library(wavestrike_sph
   src/crossing.cpp
   src/decomposition.cpp
   src/geometry.cpp
+  src/mirror.cpp
   src/particle_frame.cpp
   src/probes.cpp
   src/restart_io.cpp

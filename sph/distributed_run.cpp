@@ -115,6 +115,7 @@ std::vector<std::string> not_decomposed(const SphCase& c) {
   std::vector<std::string> r;
   const std::string tail = " is not decomposed over MPI ranks yet; run with --sph-ranks 1";
   if (c.coupled) r.push_back("the coupled interface (structure:)" + tail);
+  if (!c.symmetry_planes.empty()) r.push_back("the mirror wall (geometry.symmetry_planes)" + tail);
   return r;
 }
 

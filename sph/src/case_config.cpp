@@ -386,6 +386,47 @@ const std::vector<std::string>& foreign_top_level_keys() {
   return keys;
 }
 
+namespace {
+/// `geometry.symmetry_planes`: the mirror walls (mirror.hpp). Each plane's normal is a horizontal axis, one
+/// plane per axis (two parallel mirrors would make the scene periodic), and every fluid and wall shape lies
+/// on one side of it, the same for all: that side is the case's half.
+void parse_symmetry_planes(const CaseNode& geo, SphCase& c) {
+  const int dim = c.dim;
+  for (const CaseNode& s : geo.sequence("symmetry_planes")) {
+    s.allow_keys({"axis", "at"});
+    SymmetryPlane plane;
+    const std::string axis = dim == 3 ? s.choice("axis", {"x", "y"}) : s.choice("axis", {"x"});
+    plane.axis = axis == "x" ? 0 : 1;
+    plane.at = s.real("at");
+    for (const auto& other : c.symmetry_planes)
+      if (other.axis == plane.axis)
+        s.fail("axis", "a second symmetry plane normal to " + axis +
+                           ": one mirror per axis (two parallel mirrors would make the scene periodic)");
+    // Which side the scene is on, from its shapes' bounds (a shape may touch the plane, not cross it).
+    const Real tol = 0.25 * c.dp;
+    int side = 0;
+    auto check = [&](const Shape& shape, const std::string& what) {
+      std::array<Real, 3> lo{}, hi{};
+      shape.bounds(lo, hi, dim, c.dp);
+      const bool above = hi[plane.axis] > plane.at + tol, below = lo[plane.axis] < plane.at - tol;
+      if (above && below)
+        s.fail("at", fmt::format("{} crosses the symmetry plane {} = {:g} (it spans {:g} to {:g}): model one side only, "
+                                 "the mirror supplies the other",
+                                 what, axis, plane.at, lo[plane.axis], hi[plane.axis]));
+      const int sd = above ? 1 : (below ? -1 : 0);
+      if (sd != 0 && side != 0 && sd != side)
+        s.fail("at", fmt::format("{} lies on the other side of the symmetry plane {} = {:g} than the fluid", what, axis,
+                                 plane.at));
+      if (side == 0) side = sd;
+    };
+    for (std::size_t k = 0; k < c.fluid.size(); ++k) check(c.fluid[k], fmt::format("geometry.fluid[{}]", k));
+    for (std::size_t k = 0; k < c.walls.size(); ++k) check(c.walls[k].shape, fmt::format("geometry.walls[{}]", k));
+    plane.side = side >= 0 ? 1 : -1;
+    c.symmetry_planes.push_back(plane);
+  }
+}
+}  // namespace
+
 SphCase load_sph_case(const std::string& path) { return parse_sph_case(CaseNode::load_file(path)); }
 
 SphCase parse_sph_case(const CaseNode& root) {
@@ -464,7 +505,7 @@ SphCase parse_sph_case(const CaseNode& root) {
   }
 
   const CaseNode geo = root.map("geometry");
-  geo.allow_keys({"domain", "fluid", "walls"});
+  geo.allow_keys({"domain", "fluid", "walls", "symmetry_planes"});
   if (auto d = geo.optional_map("domain")) {
     d->allow_keys({"min", "max"});
     c.domain_min = vec3(*d, "min", dim);
@@ -501,6 +542,8 @@ SphCase parse_sph_case(const CaseNode& root) {
       c.walls.push_back(r);
     }
   }
+
+  if (geo.has("symmetry_planes")) parse_symmetry_planes(geo, c);
 
   if (auto r = root.optional_map("relaxation")) {
     r->allow_keys({"max_time", "damping", "kinetic_energy_tolerance"});
@@ -571,6 +614,9 @@ SphCase parse_sph_case(const CaseNode& root) {
                           : InterfaceModel::contact_potential;
   if (c.interface_model == InterfaceModel::boundary_particles && dim != 2)
     root.fail("interface", "boundary_particles is built for 2D closed bodies only; a 3D case uses contact_potential");
+  if (c.interface_model == InterfaceModel::boundary_particles && !c.symmetry_planes.empty())
+    root.fail("interface", "boundary_particles do not take part in the mirror of geometry.symmetry_planes; use "
+                           "contact_potential (its nodes are mirrored) or model the whole scene");
   if (c.interface_model == InterfaceModel::boundary_particles && !c.coupled)
     root.fail("interface", "boundary_particles needs a coupled structure (a structure: section)");
   if (c.coupled && !c.contact.enabled)

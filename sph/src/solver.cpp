@@ -149,6 +149,12 @@ Solver<D>::Solver(const SphCase& c, ParticleSet<D> particles, bool restored, Ran
     hi += 0.1 * span + Vec<D>::Constant(4 * h_);
     hi[D - 1] += span[D - 1];  // splashes go up
   }
+  // Mirror walls: the ghosts lie within the support beyond each plane; the grid holds them.
+  mirror_ = MirrorPlanes<D>(c_.symmetry_planes, 2.0 * h_);
+  if (!mirror_.empty() && link_)
+    throw std::invalid_argument(c_.file + ": geometry.symmetry_planes (the mirror wall) is not decomposed over MPI ranks; "
+                                "run with --sph-ranks 1");
+  mirror_.widen_domain(lo, hi, h_);
   cells_.setup(lo, hi, 2.0 * h_);
   for (std::size_t i = 0; i < p_.size(); ++i)
     if (!cells_.inside(p_.x[i]))
@@ -476,6 +482,10 @@ void Solver<D>::update_walls(Real t) {
 
 template <int D>
 void Solver<D>::compute_rates() {
+  const bool mirrored = !mirror_.empty();
+  // Mirror ghosts join the set for the fluid sums only (mirror.hpp); the sort interleaves them with the
+  // real particles, whose order among themselves is what it would be without them (a stable sort).
+  if (mirrored) mirror_.append_ghosts(p_, &contact_p_);
   sort_by_cell();
   const std::size_t n = p_.size();
   for (int d = 0; d < D; ++d) {
@@ -498,12 +508,51 @@ void Solver<D>::compute_rates() {
   neighbours_.ensure_slots(execution::max_slots());
   with_kernel<D>(c_.kernel, h_, [&](const auto& k) {
     wall_pressure_pass(k);
+    if (mirrored) copy_ghost_wall_pressure();
     fluid_rate_pass(k);
+  });
+  if (mirrored) drop_mirror_ghosts();
+  with_kernel<D>(c_.kernel, h_, [&](const auto& k) {
     contact_added_.clear();
     contact_r_.clear();
     if (!layout_.nodes.empty()) boundary_force_pass(k);
     if (nodes_ && c_.contact.enabled && !boundary_model()) contact_pass(k);
   });
+}
+
+template <int D>
+void Solver<D>::copy_ghost_wall_pressure() {
+  const std::size_t n = p_.size();
+  std::int64_t max_id = 0;
+  for (std::size_t i = 0; i < n; ++i) max_id = std::max(max_id, p_.id[i]);
+  if (index_of_id_.size() < static_cast<std::size_t>(max_id) + 1) index_of_id_.resize(static_cast<std::size_t>(max_id) + 1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p_.motion[i] != kMirrorGhostMotion) index_of_id_[static_cast<std::size_t>(p_.id[i])] = static_cast<std::uint32_t>(i);
+  execution::particle_for(execution::openmp_static, n, [&](std::size_t i) WAVESTRIKE_PARTICLE_BODY {
+    if (p_.is_fluid(i) || p_.motion[i] != kMirrorGhostMotion) return;
+    const std::size_t s = index_of_id_[static_cast<std::size_t>(p_.id[i])];
+    p_.p[i] = p_.p[s];
+    p_.rho[i] = p_.rho[s];
+    p_.mass[i] = p_.mass[s];
+    p_over_rho2_[i] = p_over_rho2_[s];
+    volume_of_[i] = volume_of_[s];
+  });
+}
+
+template <int D>
+void Solver<D>::drop_mirror_ghosts() {
+  std::array<std::vector<Real>*, 3 + 2 * D> extra;
+  int k = 0;
+  extra[k++] = &contact_p_;
+  extra[k++] = &p_over_rho2_;
+  extra[k++] = &volume_of_;
+  for (int d = 0; d < D; ++d) {
+    extra[k++] = &pos_[d];
+    extra[k++] = &vel_[d];
+  }
+  mirror_.remove_ghosts(p_, extra.data(), k);
+  // The real particles are still sorted by cell: the stable counting sort gives them their own order.
+  cells_.build(p_.x, p_.kind, order_);
 }
 
 // Particle-node contact (contact.hpp). A serial loop over the nodes, in node order: the few hundred
@@ -520,25 +569,34 @@ void Solver<D>::contact_pass(const K& kernel) {
   const bool scaled = c_.contact.scale_with_pressure;
   if (scaled && contact_p_.size() != p_.size()) contact_p_ = p_.p;  // the filter starts from the pressure now
   for (std::size_t j = 0; j < nodes.size(); ++j) {
-    const Vec<D> xj = nodes.x[j];
-    if (!cells_.inside(xj)) continue;  // no fluid can be within 2h of a node outside the domain
+    // The node and, near a symmetry plane, its mirror images (mirror.hpp): a particle feels the nodes of
+    // both halves; the node takes the reaction of each image reflected back (the force the full model's
+    // node gets from the mirrored particles). A node on the plane is its own image and counts twice.
     Vec<D> fj = Vec<D>::Zero();
-    for (const auto& [b, e] : cells_.neighbour_ranges(0, cells_.cell_of(xj)))
-      for (std::uint32_t i = b; i < e; ++i) {
-        const Vec<D> dx = p_.x[i] - xj;
-        const Real r2 = dx.squaredNorm();
-        if (r2 >= support2 || r2 <= 0) continue;
-        const Real r = std::sqrt(r2);
-        const Real w = kernel.value(r);
-        // -grad_i W = -F dx points away from the node (F < 0).
-        const Vec<D> fi = (potential(volume_of_[i], nodes.volume[j], w, kernel.grad_factor(r)) *
-                           c_.contact.stiffness_factor(scaled ? contact_p_[i] : Real(0), r)) * dx;
-        const Vec<D> da = fi / p_.mass[i];
-        p_.a[i] += da;
-        contact_added_.emplace_back(i, da);
-        contact_r_.push_back(static_cast<Real>(r));
-        fj -= fi;
-      }
+    const unsigned near = mirror_.near_mask(nodes.x[j]);
+    for (unsigned s = near;; s = (s - 1) & near) {
+      const Vec<D> xj = mirror_.reflect(nodes.x[j], s);
+      Vec<D> fs = Vec<D>::Zero();
+      if (cells_.inside(xj))  // no fluid can be within 2h of a node outside the domain
+        for (const auto& [b, e] : cells_.neighbour_ranges(0, cells_.cell_of(xj)))
+          for (std::uint32_t i = b; i < e; ++i) {
+            const Vec<D> dx = p_.x[i] - xj;
+            const Real r2 = dx.squaredNorm();
+            if (r2 >= support2 || r2 <= 0) continue;
+            const Real r = std::sqrt(r2);
+            const Real w = kernel.value(r);
+            // -grad_i W = -F dx points away from the node (F < 0).
+            const Vec<D> fi = (potential(volume_of_[i], nodes.volume[j], w, kernel.grad_factor(r)) *
+                               c_.contact.stiffness_factor(scaled ? contact_p_[i] : Real(0), r)) * dx;
+            const Vec<D> da = fi / p_.mass[i];
+            p_.a[i] += da;
+            contact_added_.emplace_back(i, da);
+            contact_r_.push_back(static_cast<Real>(r));
+            fs -= fi;
+          }
+      fj += mirror_.reflect_vector(fs, s);
+      if (s == 0) break;
+    }
     nodes.force[j] = fj;
   }
 }
@@ -682,6 +740,7 @@ void Solver<D>::wall_pressure_pass(const K& kernel) {
     const std::uint32_t c = occupied[ci];
     const auto ranges = cells_.neighbour_ranges(0, c);
     for (std::uint32_t i = cells_.begin(1, c); i < cells_.end(1, c); ++i) {
+      if (p_.motion[i] == kMirrorGhostMotion) continue;  // takes its source's pressure (copy_ghost_wall_pressure)
       Real xi[D];
       for (int d = 0; d < D; ++d) xi[d] = X[d][i];
       const std::size_t cnt = gather_neighbours<D>(ranges, X, xi, i, support2, buf);
@@ -750,6 +809,7 @@ void Solver<D>::fluid_rate_pass(const K& kernel) {
     const auto fluid_ranges = cells_.neighbour_ranges(0, c);
     const auto wall_ranges = cells_.neighbour_ranges(1, c);
     for (std::uint32_t i = cells_.begin(0, c); i < cells_.end(0, c); ++i) {
+      if (p_.motion[i] == kMirrorGhostMotion) continue;  // a mirror ghost's rates are its source's, mirrored: unused
       Real xi[D], vi[D];
       for (int d = 0; d < D; ++d) {
         xi[d] = X[d][i];
@@ -936,6 +996,7 @@ void Solver<D>::step(std::int64_t dt_ticks) {
     p_.v_prev[i] = v_n;
     p_.rho_prev[i] = rho_n;
   }
+  if (!mirror_.empty()) mirror_.reflect_crossed(p_, n);  // mirror.hpp: a particle beyond a plane comes back
   dt_prev_ = dt;
   const double t_new = common::SimClock::seconds(clock_.ticks() + dt_ticks);
   update_walls(t_new);

@@ -13,7 +13,8 @@ add_executable(test_sph_unit
   test_probes.cpp
   test_simulation.cpp
   test_wave_maker.cpp
-  test_decomposition.cpp)
+  test_decomposition.cpp
+  test_mirror.cpp)
 target_link_libraries(test_sph_unit PRIVATE wavestrike::sph wavestrike::common GTest::gtest_main
   wavestrike::build_flags)
 target_compile_definitions(test_sph_unit PRIVATE WAVESTRIKE_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")

@@ -251,8 +251,8 @@ endforeach()
 # (-0.26 %); particles through the buoy not yet measured (that run had no 3D facets).
 set_tests_properties(coupled_calm_buoy_draft_error PROPERTIES PASS_REGULAR_EXPRESSION "check draft_error: [^\n]*: FAIL")
 
-# Issue 12: the helicopter sub-floor drop (cases/subfloor_drop/dp_0.05.yaml, quarter model, 600 kg at 7.95
-# m/s; ~2 min on the shared 2 cores: validation_long). One run (a fixture), then scripts/subfloor_analysis.py:
+# Issue 12: the helicopter sub-floor drop (cases/subfloor_drop/dp_0.05.yaml, quarter model with SPH mirror planes,
+# 600 kg at 7.95 m/s; ~2-5 min on the shared 2 cores: validation_long). One run (a fixture), then scripts/subfloor_analysis.py:
 # no particle through the intact skin (met: 0), and the FE energy balance within 2 % (met: 2.3e-5 with the shells'
 # strain in the mid-step geometry, time.shell_strain_geometry: midstep; with the rates at x^n it missed, 14 %:
 # the elements' sigma:d_eps tally ran above the work of their forces; docs/notes/issue-12.md, Session 4).
@@ -264,8 +264,22 @@ add_test(NAME coupled_subfloor_drop_dp0.05_particles_through_structure
 add_test(NAME coupled_subfloor_drop_dp0.05_energy_balance
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py ${subfloor_dir}
           --only energy_balance_error --max-energy-error 0.02)
+# Where the plastic strain is (the test article failed at the keel beam-frame joints and along the skin's
+# attachment lines; scripts/subfloor_analysis.py --plastic-location, the lines found from the mesh): the largest
+# strain on a joint or attachment-line shell (met at 5 and 4 cm: the keel-end frame-skin corner), and the mean on
+# those shells above the mean elsewhere (missed at 5 cm: 0.89, the skin's free outer edge between frames yields
+# as much; met at 4 cm: 1.17; docs/notes/issue-12.md, Session 5): the 5 cm miss an expected failure on its FAIL line.
+add_test(NAME coupled_subfloor_drop_dp0.05_plastic_strain_at_joint
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py ${subfloor_dir} --plastic-location
+          --only max_plastic_strain_on_line_or_joint)
+add_test(NAME coupled_subfloor_drop_dp0.05_plastic_strain_lines_ratio
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py ${subfloor_dir} --plastic-location
+          --only plastic_strain_lines_to_elsewhere)
 set_tests_properties(coupled_subfloor_drop_dp0.05_particles_through_structure coupled_subfloor_drop_dp0.05_energy_balance
+  coupled_subfloor_drop_dp0.05_plastic_strain_at_joint coupled_subfloor_drop_dp0.05_plastic_strain_lines_ratio
   PROPERTIES LABELS validation_long TIMEOUT 120 FIXTURES_REQUIRED subfloor_drop_dp0.05)
+set_tests_properties(coupled_subfloor_drop_dp0.05_plastic_strain_lines_ratio PROPERTIES
+  PASS_REGULAR_EXPRESSION "plastic_strain_lines_to_elsewhere [0-9.e+-]+ FAIL")
 # The 4 cm and 3 cm drops (~2 and ~3.5 min on the shared 2 cores) and the paper's convergence check: their
 # CFC 180 peaks within 10 % of each other (met: 129.2 g and 128.2 g, 0.8 %).
 foreach(dp 0.04 0.03)
@@ -275,7 +289,15 @@ add_test(NAME coupled_subfloor_drop_peak_agreement_4cm_3cm
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py
           ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.04 --compare ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.03
           --only peak_difference_last_two --max-peak-difference 0.10)
-set_tests_properties(coupled_subfloor_drop_peak_agreement_4cm_3cm PROPERTIES LABELS validation_long TIMEOUT 120
+# The 4 cm drop's energy balance (midstep shells, mirror planes: met, 1.4e-5) and plastic-strain location (met).
+add_test(NAME coupled_subfloor_drop_dp0.04_energy_balance
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.04
+          --only energy_balance_error --max-energy-error 0.02)
+add_test(NAME coupled_subfloor_drop_dp0.04_plastic_strain_lines_ratio
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/subfloor_analysis.py ${CMAKE_CURRENT_BINARY_DIR}/runs/subfloor_drop_dp0.04
+          --plastic-location --only plastic_strain_lines_to_elsewhere)
+set_tests_properties(coupled_subfloor_drop_peak_agreement_4cm_3cm coupled_subfloor_drop_dp0.04_energy_balance
+  coupled_subfloor_drop_dp0.04_plastic_strain_lines_ratio PROPERTIES LABELS validation_long TIMEOUT 120
   FIXTURES_REQUIRED subfloor_drop_fine)
 
 # Issue 12: wedge_elastic_10deg_2d, the Scolan hydroelastic aluminium wedge (10 deg, 30 m/s, 2D beams; ~1-2 min

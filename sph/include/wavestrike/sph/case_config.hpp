@@ -44,6 +44,15 @@ struct DampingZone {
   Real strength = 10;  ///< [1/s]
 };
 
+/// A symmetry plane of the scene (`geometry.symmetry_planes: [{axis: x, at: 0.0}]`): the fluid's
+/// mirror image across it takes part in every fluid sum (mirror.hpp), so a half (quarter) model runs
+/// where the full scene is symmetric. The case's particles lie on one side of it (`side`).
+struct SymmetryPlane {
+  int axis = 0;   ///< 0, 1 (2 in 3D): the plane's normal; never the gravity axis (the last)
+  Real at = 0;    ///< [m] the plane is x[axis] = at
+  int side = 1;   ///< +1: the case's particles lie at x[axis] > at; -1: below
+};
+
 struct WallRegion {
   Shape shape;
   int motion = 0;    ///< index into SphCase::motions (0 = fixed)
@@ -159,6 +168,7 @@ struct SphCase {
   std::vector<WallRegion> walls;
   std::vector<WallMotion> motions;  ///< motions[0] is "fixed"
   std::vector<DampingZone> damping_zones;  ///< `damping_zones:` wave absorbers (empty: none)
+  std::vector<SymmetryPlane> symmetry_planes;  ///< `geometry.symmetry_planes:` mirror walls (empty: none)
   RelaxationSettings relaxation;
   FailureChecks checks;
   HydrostaticAnalysis hydrostatic;

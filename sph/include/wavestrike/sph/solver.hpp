@@ -31,6 +31,7 @@
 #include "wavestrike/sph/contact.hpp"
 #include "wavestrike/sph/decomposition.hpp"
 #include "wavestrike/sph/equation_of_state.hpp"
+#include "wavestrike/sph/mirror.hpp"
 #include "wavestrike/sph/neighbours.hpp"
 #include "wavestrike/sph/particles.hpp"
 
@@ -174,6 +175,10 @@ class Solver {
   void predict_boundary_particles(Real dt);
   void map_boundary_indices();
   void check_state_and_update_dt();
+  // Mirror walls (mirror.hpp): the ghost walls take their source's Adami pressure (a ghost's own
+  // neighbourhood beyond the ghost layer is empty), then the ghosts leave the set.
+  void copy_ghost_wall_pressure();
+  void drop_mirror_ghosts();
   // Decomposed runs (decomposition.hpp).
   void decompose(bool restored);
   void exchange();
@@ -206,6 +211,8 @@ class Solver {
   Real dt_prev_ = 0;  ///< length of the previous step [s]; 0 before the first step (forces an Euler step)
   std::size_t n_fluid_ = 0;
   InterfaceNodes<D>* nodes_ = nullptr;
+  MirrorPlanes<D> mirror_;                  ///< geometry.symmetry_planes (empty: none)
+  std::vector<std::uint32_t> index_of_id_;  ///< mirror ghosts: the index of the real particle of each id
   /// Contact accelerations added by the last contact pass (particle index, delta a), so that
   /// update_contact() can replace them without recomputing the fluid rates.
   std::vector<std::pair<std::uint32_t, Vec<D>>> contact_added_;
