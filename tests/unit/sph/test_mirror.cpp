@@ -337,3 +337,27 @@ geometry:
 }
 
 }  // namespace
+
+namespace {
+// The mirror keeps the sums independent of the thread count: the quarter column with both planes, 100 steps at
+// 1 and at 2 threads, bitwise equal.
+TEST(MirrorWall, QuarterColumnIsBitwiseIndependentOfTheThreadCount) {
+  const SphCase quarter = load(with(with(kColumn3D, "LO", "0"), "WALLS",
+                                    "- box: {min: [0, 0, -0.06], max: [0.36, 0.36, 0]}\n"
+                                    "    - box: {min: [0.3, 0, 0], max: [0.36, 0.36, 0.3]}\n"
+                                    "    - box: {min: [0, 0.3, 0], max: [0.36, 0.36, 0.3]}\n"
+                                    "  symmetry_planes: [{axis: x, at: 0.0}, {axis: y, at: 0.0}]"));
+  double ke = 0;
+  omp_set_num_threads(1);
+  const auto one = run_fluid<3>(quarter, 100, 2e-4, &ke);
+  omp_set_num_threads(2);
+  const auto two = run_fluid<3>(quarter, 100, 2e-4, &ke);
+  omp_set_num_threads(1);
+  ASSERT_EQ(one.size(), two.size());
+  for (const auto& [key, xp] : one) {
+    const auto& other = two.at(key);
+    for (int d = 0; d < 3; ++d) ASSERT_EQ(xp.first[d], other.first[d]);
+    ASSERT_EQ(xp.second, other.second);
+  }
+}
+}  // namespace
