@@ -770,7 +770,13 @@ Model<D> build_model(const CaseSpec& spec) {
       if ((bits >> D) && !m.has_rotation[n] && bc.nodes.kind == NodeSelector::Kind::at)
         fail_at(bc.nodes, "rotations fixed on a node without rotational dofs (a cable node)");
       m.fixed[n] |= bits;
-      if (bc.velocity) m.prescribed.push_back({n, bc.fix.empty() ? (1u << D) - 1 : bits, to_vec<D>(*bc.velocity), curve_id(bc.curve)});
+      // `velocity` drives translations only: a rotation listed in `fix` beside it stays fixed (zero angular
+      // velocity). Counting it as prescribed released it instead (the prescribed dofs are taken out of the
+      // fixed ones below, and the rotation update has no prescribed value), so a clamped, driven end turned
+      // like a pinned one (found by the elastic wedge: clamped and pinned ends gave bitwise one history).
+      if (bc.velocity)
+        m.prescribed.push_back({n, (bc.fix.empty() ? (1u << D) - 1 : bits) & ((1u << D) - 1), to_vec<D>(*bc.velocity),
+                                curve_id(bc.curve)});
     }
   }
   // Symmetry planes: the normal translation and the rotations about the two in-plane axes are fixed (the

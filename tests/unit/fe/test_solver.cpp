@@ -189,3 +189,33 @@ TEST(Solver, InterfaceForceAndMomentProbes) {
   EXPECT_NEAR(fy.sample(s), 3.0, 1e-12);
   EXPECT_NEAR(mz.sample(s), 0.0, 1e-12);
 }
+
+// A clamped end driven at a velocity (`fix: [x, y, rz], velocity: [...]`, as the elastic wedge's panel ends):
+// the velocity drives the translations and the rotation stays fixed. Before the fix the prescribed dofs
+// included rz, which took it out of the fixed set while nothing drove it, so the end turned freely: a
+// cantilever dragged sideways at its clamped end then bends with a zero slope there (clamped) only if rz is
+// held. The reference is the boundary condition itself: omega = 0 and rotation = 0 at that node, while the
+// pinned variant (fix: [x, y]) does turn.
+namespace {
+std::string dragged_cantilever(const char* fix) {
+  return std::string("case: drag\ndimension: 2\ntime: {end: 0.01, output_interval: 0.01, max_step: 1.0e-5}\n"
+                     "materials:\n  al: {type: elastic, density: 2700, youngs_modulus: 7.0e10, poisson_ratio: 0.3}\n"
+                     "parts:\n  - {name: beam, type: beam, material: al, line: {from: [0, 0], to: [1, 0], elements: 20},"
+                     " thickness: 0.01}\n"
+                     "boundary:\n  - {at: [0, 0], fix: ") +
+         fix + ", velocity: [0, -1]}\n";
+}
+double end_rotation_after(const char* fix) {
+  wavestrike::fe::Solver<2> s(load_case_string(dragged_cantilever(fix), "drag.yaml"));
+  while (s.time() < 0.005) s.step_ticks(s.stable_step_ticks());
+  const auto& m = s.model();
+  for (std::size_t n = 0; n < m.nodes(); ++n)
+    if (m.x0[n].norm() < 1e-12) return std::abs(m.rot[n][0]) + std::abs(m.omega[n][0]);
+  return -1;
+}
+}  // namespace
+
+TEST(Solver, DrivenClampedEndKeepsItsRotationFixed) {
+  EXPECT_EQ(end_rotation_after("[x, y, rz]"), 0.0);
+  EXPECT_GT(end_rotation_after("[x, y]"), 1e-4);  // the pinned end turns: the test can tell them apart
+}

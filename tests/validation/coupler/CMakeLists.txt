@@ -340,7 +340,7 @@ set_tests_properties(coupled_subfloor_drop_peak_agreement_4cm_3cm coupled_subflo
 # Issue 12: wedge_elastic_10deg_2d, the Scolan hydroelastic aluminium wedge (10 deg, 30 m/s, 2D beams; ~1-2 min
 # on the shared 2 cores). One run (a fixture), then scripts/wedge_elastic_analysis.py against the analytical
 # curves copied into the case folder: the mid-panel deflection w_B within 15 % to 2.2 ms (wB_error) and the keel
-# pressure's mean within 20 % (keel_pressure_mean_error). Both missed at dp 0.01 (wB_error 0.60: w_B follows the
+# pressure's mean within 20 % (keel_pressure_mean_error). Session 4 missed both at dp 0.01 (wB_error 0.60: w_B follows the
 # analytical curve to 1.5 ms, then overshoots to 17.8 mm against 11.1 mm at 2.2 ms; keel_pressure_mean_error
 # 0.70: the keel node's force comes in spikes, mean 1.96 MPa against 6.50 MPa; docs/notes/issue-12.md, Session 4):
 # expected failures matched on the script's own FAIL lines (a crash still fails).
@@ -354,7 +354,7 @@ add_test(NAME coupled_wedge_elastic_10deg_2d_keel_pressure_mean_error
           --only keel_pressure_mean_error --max-keel-pressure-mean-error 0.20)
 set_tests_properties(coupled_wedge_elastic_10deg_2d_wB_error coupled_wedge_elastic_10deg_2d_keel_pressure_mean_error
   PROPERTIES LABELS validation TIMEOUT 120 FIXTURES_REQUIRED wedge_elastic_10deg_2d)
-set_tests_properties(coupled_wedge_elastic_10deg_2d_wB_error PROPERTIES
-  PASS_REGULAR_EXPRESSION "wB_error = [0-9.]+ \\(<= 0.15\\): FAIL")
+# Session 5: the panel ends were not clamped (a rotation fixed beside a prescribed velocity was released,
+# fe/src/model_builder.cpp); clamped, wB_error is 0.063 (met): a plain check now. The keel pressure still misses.
 set_tests_properties(coupled_wedge_elastic_10deg_2d_keel_pressure_mean_error PROPERTIES
   PASS_REGULAR_EXPRESSION "keel_pressure_mean_error = [0-9.]+ \\(<= 0.2\\): FAIL")
