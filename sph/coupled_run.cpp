@@ -26,6 +26,7 @@
 #include "wavestrike/sph/simulation.hpp"
 #include "wavestrike/sph/solver.hpp"
 #include "wavestrike/sph/thread_tuner.hpp"
+#include "decomposed_start.hpp"
 #include "rank_link_mpi.hpp"
 
 namespace wavestrike::sph {
@@ -60,22 +61,7 @@ int run_windows(Participant& part, const SphCase& c, const RunOptions& opt) {
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
     std::optional<Solver<D>> solver;  // the one process's solver, or rank 0's mirror
     if (decomposed) {
-      if (opt.restart) {
-        RestartState<D> st = read_restart_state<D>(c, *opt.restart);
-        total_particles = static_cast<double>(st.particles.size());
-        local.emplace(c, std::move(st.particles), /*restored=*/true, &*link);
-        local->mutable_clock().set(st.ticks, st.step);
-        local->set_initial_dt(st.initial_dt);
-        local->set_previous_dt(st.dt_prev);
-        if (root) solver.emplace(read_restart<D>(c, *opt.restart));
-      } else {
-        ParticleSet<D> all = build_particles<D>(c);
-        total_particles = static_cast<double>(all.size());
-        ParticleSet<D> whole;
-        if (root) whole = all;
-        local.emplace(c, std::move(all), /*restored=*/false, &*link);
-        if (root) solver.emplace(c, std::move(whole));
-      }
+      total_particles = start_decomposed<D>(c, opt.restart, &*link, root, local, solver);
     } else if (opt.restart) {
       solver.emplace(read_restart<D>(c, *opt.restart));
     } else {

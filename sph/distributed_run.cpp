@@ -20,6 +20,7 @@
 #include "wavestrike/sph/restart_io.hpp"
 #include "wavestrike/sph/simulation.hpp"
 #include "wavestrike/sph/solver.hpp"
+#include "decomposed_start.hpp"
 #include "rank_link_mpi.hpp"
 
 namespace wavestrike::sph {
@@ -49,24 +50,7 @@ int run_dim(const SphCase& c, const RunOptions& opt, MpiRankLink& link) {
   std::optional<Solver<D>> local, mirror;
   double total_particles = 0;  // of the whole set, for particle_steps_per_s
   try {
-    if (opt.restart) {
-      RestartState<D> st = read_restart_state<D>(c, *opt.restart);
-      total_particles = static_cast<double>(st.particles.size());
-      // The decomposed solver first: what it throws, it throws on every rank before its first collective
-      // call; the mirror (rank 0 alone) then cannot fail where it did not.
-      local.emplace(c, std::move(st.particles), /*restored=*/true, &link);
-      local->mutable_clock().set(st.ticks, st.step);
-      local->set_initial_dt(st.initial_dt);
-      local->set_previous_dt(st.dt_prev);
-      if (root) mirror.emplace(read_restart<D>(c, *opt.restart));
-    } else {
-      ParticleSet<D> all = build_particles<D>(c);
-      total_particles = static_cast<double>(all.size());
-      ParticleSet<D> whole;
-      if (root) whole = all;
-      local.emplace(c, std::move(all), /*restored=*/false, &link);
-      if (root) mirror.emplace(c, std::move(whole));
-    }
+    total_particles = start_decomposed<D>(c, opt.restart, &link, root, local, mirror);
   } catch (const SphFailure& f) {
     if (root) spdlog::error("{}: {} (particle {} at {})", c.file, f.what(), f.particle, f.where);
     return common::kExitBadInput;
