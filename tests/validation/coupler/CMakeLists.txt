@@ -30,8 +30,11 @@ endforeach()
 # The same cases with the structure as boundary particles in the fluid's sums (issue 11; each copy
 # differs from its case only in `interface: boundary_particles`). The rising cylinder's copies miss the
 # case's 2.2-2.7 m/s band from above (dp 0.1: 3.274 m/s, docs/notes/issue-11.md): expected failures.
-# float_square_quarter's copy met both metrics in issue 11's session (64.09 deg); the half square's and the
-# rectangle's copies were not run: their outcome is unmeasured.
+# float_square_quarter's copy met both metrics in issue 11's session (64.09 deg); the half square's copy was
+# not run: its outcome is unmeasured. The rectangle's copy (session 5) meets its tilt (90.29 deg) and angular
+# velocity (0.0078 deg/s) but misses two checks: its FE energy balance is 0.024 against 0.01, and 43 fluid
+# particles crossed the body (particles_through_structure, against 0). The expected failure is those two misses
+# with the other two passing (the metrics print in this order), so a tilt miss or a crash still fails it.
 foreach(case float_square_half/case_boundary_particles float_square_quarter/case_boundary_particles
              float_rectangle/case_boundary_particles rising_cylinder/dp_0.100_boundary_particles
              rising_cylinder/dp_0.050_boundary_particles rising_cylinder/dp_0.025_boundary_particles)
@@ -43,6 +46,10 @@ foreach(case float_square_half/case_boundary_particles float_square_quarter/case
   if(case MATCHES "rising_cylinder")
     # the expected miss itself (the peak above the band), not any failure: a crashed job prints no such line
     set_tests_properties(coupled_${name} PROPERTIES PASS_REGULAR_EXPRESSION "fe\\.peak_rise_velocity: [^\n]*FAIL")
+  endif()
+  if(case MATCHES "float_rectangle")
+    set_tests_properties(coupled_${name} PROPERTIES PASS_REGULAR_EXPRESSION
+      "fe\\.energy_balance_error: [^\n]*FAIL\nfe\\.final_angle_deg: [^\n]*pass\nfe\\.final_angular_velocity: [^\n]*pass\nsph\\.particles_through_structure: [^\n]*FAIL")
   endif()
 endforeach()
 
